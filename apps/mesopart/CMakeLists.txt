@@ -1,0 +1,6 @@
+file(GLOB MESOPART_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(mesopart_cli ${MESOPART_APP_SOURCES})
+set_target_properties(mesopart_cli PROPERTIES OUTPUT_NAME mesopart RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+target_link_libraries(mesopart_cli PRIVATE mesopart CLI11::CLI11)
+mesopart_warnings(mesopart_cli)
+mesopart_sanitizers(mesopart_cli)

@@ -1,0 +1,7 @@
+find_package(benchmark REQUIRED)
+file(GLOB MESOPART_BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/kernels/*.cpp)
+if(MESOPART_BENCH_SOURCES)
+  add_executable(bench_kernels ${MESOPART_BENCH_SOURCES})
+  target_link_libraries(bench_kernels PRIVATE mesopart benchmark::benchmark benchmark::benchmark_main)
+  set_target_properties(bench_kernels PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+endif()

@@ -1,0 +1,90 @@
+// NeighborList: Verlet list in CSR form, built from a cell grid, with a skin. Pair (i, j) is
+// listed when |x_i - x_j| < cutoff_ij + skin, where cutoff_ij = max(species_cutoff(ti, tj),
+// radius_factor * (r_i + r_j)) — a species table for potentials, the contact distance
+// r_i + r_j for polydisperse grains. Rows exist for locals only; j runs over locals and ghosts
+// with plain distances (ghosts are periodic images, so no minimum image in the hot loop).
+//  - full storage: every neighbour of i is in row i (deterministic thread-parallel sums).
+//  - half storage: each physical pair once — locals i < j, and a local-ghost pair only on the
+//    side whose ghost shift is lexicographically positive; forces on ghosts are then folded
+//    back by the Comm.
+// The list is rebuilt when some particle has moved more than skin/2 since the last build
+// (box-length changes count towards the displacement).
+#pragma once
+#include <cstdint>
+#include <functional>
+#include <span>
+#include <vector>
+
+#include "mesopart/core/box.hpp"
+#include "mesopart/core/bytes.hpp"
+#include "mesopart/neighbor/cell_grid.hpp"
+#include "mesopart/particles/particle_data.hpp"
+#include "mesopart/particles/species.hpp"
+
+namespace mesopart {
+
+enum class NeighborStorage { half, full };
+
+class NeighborList {
+ public:
+  NeighborList() = default;
+  NeighborList(double skin, NeighborStorage storage) : skin_(skin), storage_(storage) {}
+
+  double skin() const { return skin_; }
+  void set_skin(double skin) { skin_ = skin; }
+  NeighborStorage storage() const { return storage_; }
+  void set_storage(NeighborStorage s) { storage_ = s; }
+
+  /// Interaction cut-off per species pair (without the skin).
+  void set_species_cutoffs(const PairTable<double>& cutoffs) { species_cutoff_ = cutoffs; }
+  /// Adds r_i + r_j (times factor) as a per-pair cut-off; 0 switches it off.
+  void set_radius_factor(double factor) { radius_factor_ = factor; }
+  /// Pairs to leave out (e.g. spheres of one rigid body): return true to exclude.
+  void set_exclusion(std::function<bool(std::size_t, std::size_t)> exclude) {
+    exclude_ = std::move(exclude);
+  }
+
+  /// Largest interaction cut-off (without skin) for the particles present.
+  double max_cutoff(const ParticleData& p) const;
+  /// Width of the ghost layer the list needs: max cut-off + skin.
+  double ghost_width(const ParticleData& p) const { return max_cutoff(p) + skin_; }
+
+  /// True when a particle has moved more than skin/2 since the last build, or never built.
+  bool needs_rebuild(const ParticleData& p, const Box& box) const;
+  /// Builds the list from the current positions of locals and ghosts.
+  void build(const ParticleData& p, const Box& box);
+
+  std::size_t rows() const { return offsets_.empty() ? 0 : offsets_.size() - 1; }
+  std::span<const std::uint32_t> neighbors(std::size_t i) const {
+    return {neighbors_.data() + offsets_[i], neighbors_.data() + offsets_[i + 1]};
+  }
+  const std::vector<std::uint32_t>& offsets() const { return offsets_; }
+  const std::vector<std::uint32_t>& flat() const { return neighbors_; }
+  std::size_t n_pairs() const { return neighbors_.size(); }
+  std::uint64_t builds() const { return builds_; }
+  const CellGrid& grid() const { return grid_; }
+  /// Positions of the locals at the last build (the reference of the skin test).
+  const std::vector<Vec3>& reference_positions() const { return x_ref_; }
+
+  /// The interaction cut-off (without skin) this list uses for particles i and j.
+  double pair_cutoff(const ParticleData& p, std::size_t i, std::size_t j) const;
+
+  /// State needed to resume exactly: build count and reference positions/box.
+  void save_state(ByteWriter& w) const;
+  void load_state(ByteReader& r);
+
+ private:
+  double skin_ = 0.3;
+  NeighborStorage storage_ = NeighborStorage::full;
+  PairTable<double> species_cutoff_;
+  double radius_factor_ = 0.0;
+  std::function<bool(std::size_t, std::size_t)> exclude_;
+
+  CellGrid grid_;
+  std::vector<std::uint32_t> offsets_, neighbors_;
+  std::vector<Vec3> x_ref_;
+  Vec3 box_ref_;
+  std::uint64_t builds_ = 0;
+};
+
+}  // namespace mesopart
