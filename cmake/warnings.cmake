@@ -1,4 +1,9 @@
 # mesopart_warnings(target): strict warnings, as errors, on our own code only.
+# GCC 12 at -O3 emits known false positives from inlined standard-library code
+# (-Wstringop-overflow, -Wrestrict, -Warray-bounds, -Wmaybe-uninitialized in std::vector
+# and std::string copies); those stay visible as warnings but do not fail the build.
 function(mesopart_warnings target)
-  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wshadow=local -Wno-error=maybe-uninitialized)
+  target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wshadow=local
+    -Wno-error=maybe-uninitialized -Wno-error=stringop-overflow -Wno-error=restrict
+    -Wno-error=array-bounds)
 endfunction()

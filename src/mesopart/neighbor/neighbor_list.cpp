@@ -47,7 +47,11 @@ bool NeighborList::needs_rebuild(const ParticleData& p, const Box& box) const {
   double max2 = 0.0;
   const std::size_t n = p.n_local();
 #pragma omp parallel for reduction(max : max2) schedule(static)
-  for (std::size_t i = 0; i < n; ++i) max2 = std::max(max2, norm2(p.x[i] - x_ref_[i]));
+  for (std::size_t i = 0; i < n; ++i) {
+    const double d2 = norm2(p.x[i] - x_ref_[i]);
+    // NaN must force a rebuild (where the caller's checks will catch it), not vanish in max.
+    max2 = std::max(max2, d2 == d2 ? d2 : HUGE_VAL);
+  }
   return max2 > allowed2;
 }
 

@@ -62,6 +62,8 @@ class NeighborList {
   const std::vector<std::uint32_t>& flat() const { return neighbors_; }
   std::size_t n_pairs() const { return neighbors_.size(); }
   std::uint64_t builds() const { return builds_; }
+  /// Restores the build count after rebuilding a resumed list (keeps sort schedules exact).
+  void set_builds(std::uint64_t n) { builds_ = n; }
   const CellGrid& grid() const { return grid_; }
   /// Positions of the locals at the last build (the reference of the skin test).
   const std::vector<Vec3>& reference_positions() const { return x_ref_; }

@@ -1,0 +1,109 @@
+// PairInteraction<Kernel>: the one driver for central pair potentials. A Kernel is a small
+// struct (HOOMD's evaluator idea) with a nested Params, a static `name`, and
+//   static bool evaluate(double r2, const Params&, double& force_over_r, double& energy)
+// returning false beyond the cut-off. The driver loops over the neighbour list; with a full
+// list each row is summed by one thread in list order, so forces are identical for any
+// thread count, and energy/virial use fixed-block sums for the same reason.
+#pragma once
+#include <algorithm>
+#include <vector>
+
+#include "mesopart/core/deterministic_sum.hpp"
+#include "mesopart/interactions/interaction.hpp"
+
+namespace mesopart {
+
+template <class Kernel>
+class PairInteraction final : public Interaction {
+ public:
+  using Params = typename Kernel::Params;
+
+  explicit PairInteraction(PairTable<Params> params) : params_(std::move(params)) {}
+
+  std::string name() const override { return Kernel::name; }
+  double cutoff(int i, int j) const override { return params_(i, j).rcut; }
+  const PairTable<Params>& params() const { return params_; }
+
+  void compute(System& system, const NeighborList& list, const ForceFlags& flags,
+               ForceTally& tally) override {
+    if (list.storage() == NeighborStorage::full)
+      compute_full(system.particles, list, flags, tally);
+    else
+      compute_half(system.particles, list, flags, tally);
+  }
+
+  /// Energy of one pair at squared distance r2 (for tests and diagnostics).
+  double pair_energy(int si, int sj, double r2) const {
+    double fr = 0, e = 0;
+    return Kernel::evaluate(r2, params_(si, sj), fr, e) ? e : 0.0;
+  }
+
+ private:
+  void compute_full(ParticleData& p, const NeighborList& list, const ForceFlags& flags,
+                    ForceTally& tally) const {
+    const std::size_t n = p.n_local();
+    const int ns = params_.n_species();
+    const Params* table = &params_(0, 0);
+    const Vec3* x = p.x.data();
+    const int* species = p.species.data();
+    Vec3* f = p.f.data();
+    const auto& offsets = list.offsets();
+    const std::uint32_t* nbr = list.flat().data();
+
+    auto row = [&](std::size_t i, double* energy, Mat3* virial) {
+      const Vec3 xi = x[i];
+      const Params* row_params = table + species[i] * ns;
+      Vec3 fi{};
+      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+        const std::uint32_t j = nbr[k];
+        const Vec3 d = xi - x[j];
+        const double r2 = norm2(d);
+        double fr = 0.0, e = 0.0;
+        if (!Kernel::evaluate(r2, row_params[species[j]], fr, e)) continue;
+        fi += d * fr;
+        if (energy) *energy += 0.5 * e;
+        if (virial) virial->add_outer(d, d * (0.5 * fr));
+      }
+      f[i] += fi;
+    };
+
+    if (!flags.energy && !flags.virial) {
+#pragma omp parallel for schedule(static)
+      for (std::size_t i = 0; i < n; ++i) row(i, nullptr, nullptr);
+      return;
+    }
+    const ForceTally t = block_sum<ForceTally>(n, [&](std::size_t i) {
+      ForceTally local;
+      row(i, flags.energy ? &local.energy : nullptr, flags.virial ? &local.virial : nullptr);
+      return local;
+    });
+    tally += t;
+  }
+
+  void compute_half(ParticleData& p, const NeighborList& list, const ForceFlags& flags,
+                    ForceTally& tally) const {
+    // Serial: Newton's third law writes to j, and a fixed order keeps results reproducible.
+    const std::size_t n = p.n_local();
+    ForceTally t;
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3 xi = p.x[i];
+      Vec3 fi{};
+      for (const std::uint32_t j : list.neighbors(i)) {
+        const Vec3 d = xi - p.x[j];
+        const double r2 = norm2(d);
+        double fr = 0.0, e = 0.0;
+        if (!Kernel::evaluate(r2, params_(p.species[i], p.species[j]), fr, e)) continue;
+        fi += d * fr;
+        p.f[j] -= d * fr;
+        if (flags.energy) t.energy += e;
+        if (flags.virial) t.virial.add_outer(d, d * fr);
+      }
+      p.f[i] += fi;
+    }
+    tally += t;
+  }
+
+  PairTable<Params> params_;
+};
+
+}  // namespace mesopart

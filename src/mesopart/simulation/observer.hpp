@@ -1,0 +1,35 @@
+// Observer: something that looks at the run on its own schedule — a writer (thermo, trajectory,
+// checkpoint) or an on-the-fly analysis. `every` steps, counted from step 0; 0 = never.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "mesopart/core/bytes.hpp"
+
+namespace mesopart {
+
+class Simulation;
+
+class Observer {
+ public:
+  explicit Observer(std::uint64_t every) : every_(every) {}
+  virtual ~Observer() = default;
+  virtual std::string name() const = 0;
+  std::uint64_t every() const { return every_; }
+  bool due(std::uint64_t step) const { return every_ > 0 && step % every_ == 0; }
+  /// Whether `observe` needs the potential energy / the virial of the current step.
+  virtual bool needs_energy() const { return false; }
+  virtual bool needs_virial() const { return false; }
+  /// Called once before the first step of a run (or of a resumed run).
+  virtual void begin(const Simulation&) {}
+  virtual void observe(const Simulation& sim) = 0;
+  /// Called when the run ends (normally or by an error): flush and close.
+  virtual void finish(const Simulation&) {}
+  virtual void save_state(ByteWriter&) const {}
+  virtual void load_state(ByteReader&) {}
+
+ private:
+  std::uint64_t every_;
+};
+
+}  // namespace mesopart

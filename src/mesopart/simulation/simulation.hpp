@@ -1,0 +1,112 @@
+// Simulation: owns the System, the interactions, the integrator, the neighbour list, the Comm
+// and the observers, and runs the step loop. The TOML reader builds one through this public
+// API, exactly as tests do.
+#pragma once
+#include <chrono>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "mesopart/comm/serial_comm.hpp"
+#include "mesopart/integrators/integrator.hpp"
+#include "mesopart/interactions/interaction.hpp"
+#include "mesopart/neighbor/neighbor_list.hpp"
+#include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/observer.hpp"
+
+namespace mesopart {
+
+/// Thermodynamic state of the current step.
+struct ThermoSample {
+  std::uint64_t step = 0;
+  double time = 0.0;
+  double temperature = 0.0;
+  double kinetic_energy = 0.0;
+  double potential_energy = 0.0;
+  double total_energy = 0.0;
+  double pressure = 0.0;
+  Mat3 pressure_tensor;
+  double number_density = 0.0;
+  double particle_steps_per_second = 0.0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(System system);
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  System& system() { return system_; }
+  const System& system() const { return system_; }
+
+  void add_interaction(std::unique_ptr<Interaction> interaction);
+  void set_integrator(std::unique_ptr<Integrator> integrator);
+  void add_observer(std::unique_ptr<Observer> observer);
+  const std::vector<std::unique_ptr<Interaction>>& interactions() const { return interactions_; }
+  const std::vector<std::unique_ptr<Observer>>& observers() const { return observers_; }
+  Integrator* integrator() { return integrator_.get(); }
+
+  NeighborList& neighbor_list() { return list_; }
+  const NeighborList& neighbor_list() const { return list_; }
+  /// Reorder particles spatially every this many neighbour builds (0 = never).
+  void set_sort_every(std::uint64_t builds) { sort_every_ = builds; }
+  /// Stop if one step would move a particle (from rest, by its force) more than this
+  /// fraction of the skin: catches exploding overlaps before they happen.
+  void set_max_kick_fraction(double f) { max_kick_fraction_ = f; }
+
+  /// Checks the set-up, builds ghosts and neighbour list, evaluates forces. Idempotent.
+  void setup();
+  /// Runs `steps` steps, calling due observers after each step (and at the start step
+  /// unless `observe_start` is false, as on a resume).
+  void run(std::uint64_t steps, bool observe_start = true);
+  /// Called when a run stops on an error, before the error propagates (the CLI writes a
+  /// last checkpoint here).
+  void set_failure_handler(std::function<void(const Simulation&)> handler) {
+    on_failure_ = std::move(handler);
+  }
+  /// Called after each step with (steps done in this run, steps requested).
+  void set_progress(std::function<void(std::uint64_t, std::uint64_t)> progress) {
+    progress_ = std::move(progress);
+  }
+
+  /// Rebuilds ghosts/list if needed and evaluates all forces of the current positions.
+  ForceTally compute_forces(const ForceFlags& flags);
+  /// Thermodynamic sample of the current step (energy/virial from the last evaluation).
+  ThermoSample thermo() const;
+  /// The last force evaluation's energy/virial and which of them are valid.
+  const ForceTally& last_tally() const { return tally_; }
+  const ForceFlags& last_flags() const { return tally_flags_; }
+  double particle_steps_per_second() const { return rate_; }
+
+  /// Full state for a checkpoint (system, integrator, interactions, list, observers).
+  std::vector<unsigned char> save_state() const;
+  /// Restores a state written by save_state into this (identically configured) Simulation.
+  void load_state(const std::vector<unsigned char>& bytes);
+
+ private:
+  void check_setup() const;
+  void rebuild();
+  void check_kicks() const;
+  void check_displacements() const;
+  ForceFlags flags_for_step(std::uint64_t step) const;
+
+  System system_;
+  std::vector<std::unique_ptr<Interaction>> interactions_;
+  std::unique_ptr<Integrator> integrator_;
+  std::vector<std::unique_ptr<Observer>> observers_;
+  NeighborList list_;
+  SerialComm comm_;
+  std::uint64_t sort_every_ = 20;
+  double max_kick_fraction_ = 0.5;
+  bool ready_ = false;
+  bool resumed_ = false;  ///< load_state ran: rebuild the list from its saved reference
+  bool half_list_ = false;
+  ForceTally tally_;
+  ForceFlags tally_flags_;
+  double rate_ = 0.0;
+  std::function<void(const Simulation&)> on_failure_;
+  std::function<void(std::uint64_t, std::uint64_t)> progress_;
+};
+
+}  // namespace mesopart
