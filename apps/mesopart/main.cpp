@@ -1,1 +1,35 @@
-int main() { return 0; }
+// mesopart: the command line. `mesopart run FILE`, `mesopart analyze rdf|msd TRAJ`,
+// `--help` on each, `--version`. Library errors arrive as mesopart::Error and are printed as
+// one clear message (where: what, then the hint); the exit code is 1 for those, 2 for usage.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+
+#include "commands.hpp"
+#include "mesopart/core/error.hpp"
+
+int main(int argc, char** argv) {
+  CLI::App app{"mesopart: dynamics of mesoscopic particles (soft spheres, DPD, grains, rigid "
+               "bodies)",
+               "mesopart"};
+  app.set_version_flag("--version", std::string("mesopart ") + MESOPART_VERSION);
+  app.require_subcommand(1);
+  const auto run = mesopart::cli::add_run_command(app);
+  const auto analyze = mesopart::cli::add_analyze_command(app);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  try {
+    if (app.got_subcommand("run")) return run();
+    if (app.got_subcommand("analyze")) return analyze();
+  } catch (const mesopart::Error& e) {
+    fmt::print(stderr, "mesopart: error: {}\n", e.what());
+    return 1;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "mesopart: internal error: {}\n", e.what());
+    return 3;
+  }
+  return 2;
+}

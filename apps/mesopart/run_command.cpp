@@ -1,0 +1,117 @@
+// `mesopart run FILE [--resume CKPT] [--steps N] [--threads N] [--output-dir DIR] [--quiet]`
+#include <fmt/format.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+
+#include "commands.hpp"
+#include "mesopart/core/error.hpp"
+#include "mesopart/io/checkpoint_file.hpp"
+#include "mesopart/simulation/config.hpp"
+#include "mesopart/simulation/observers/writers.hpp"
+#include "progress.hpp"
+#ifdef MESOPART_HAVE_OPENMP
+#include <omp.h>
+#endif
+
+namespace mesopart::cli {
+
+namespace {
+struct RunOptions {
+  std::string input;
+  std::string resume;
+  std::string output_dir;
+  std::int64_t steps = -1;
+  int threads = -1;
+  bool quiet = false;
+};
+}  // namespace
+
+Command add_run_command(CLI::App& app) {
+  auto opt = std::make_shared<RunOptions>();
+  CLI::App* sub = app.add_subcommand("run", "Run the simulation described by a TOML input file");
+  sub->add_option("input", opt->input, "Input file (TOML); see docs/input-reference.md")
+      ->required();
+  sub->add_option("--resume", opt->resume,
+                  "Continue bit-for-bit from this checkpoint (written by the same input) up to "
+                  "[run] steps in total");
+  sub->add_option("--steps", opt->steps, "Stop after this step (overrides [run] steps)");
+  sub->add_option("--threads", opt->threads, "OpenMP threads (overrides [run] threads)");
+  sub->add_option("--output-dir", opt->output_dir, "Directory for outputs (overrides [output])");
+  sub->add_flag("--quiet,-q", opt->quiet, "No progress line");
+
+  return [opt]() -> int {
+    BuildOptions build;
+    build.resume = !opt->resume.empty();
+    build.output_directory = opt->output_dir;
+    RunConfig config = build_from_toml_file(opt->input, build);
+    Simulation& sim = *config.simulation;
+    const int threads = opt->threads >= 0 ? opt->threads : config.threads;
+#ifdef MESOPART_HAVE_OPENMP
+    if (threads > 0) omp_set_num_threads(threads);
+    const int used_threads = omp_get_max_threads();
+#else
+    const int used_threads = 1;
+    (void)threads;
+#endif
+    const std::uint64_t total = opt->steps >= 0 ? static_cast<std::uint64_t>(opt->steps)
+                                                : config.steps;
+    if (build.resume) {
+      sim.load_state(read_checkpoint(opt->resume));
+      fmt::print(stderr, "mesopart: resumed from '{}' at step {}\n", opt->resume,
+                 sim.system().step);
+      if (sim.system().step > total)
+        throw Error(fmt::format("the checkpoint is at step {}, past the end of the run ({})",
+                                sim.system().step, total),
+                    opt->resume, "raise [run] steps or --steps");
+    }
+    const System& sys = sim.system();
+    fmt::print(stderr, "mesopart {}: {} particles, box {:.6g} x {:.6g} x {:.6g}, dt {}, {} "
+               "thread(s)\n",
+               MESOPART_VERSION, sys.particles.n_local(), sys.box.length(0), sys.box.length(1),
+               sys.box.length(2), sys.dt, used_threads);
+    if (config.minimize.enabled && !build.resume) {
+      const MinimizeReport report = minimize_before_run(config);
+      fmt::print(stderr, "mesopart: {}\n", report.summary);
+    }
+    // A run that fails writes a last checkpoint beside the others so nothing is lost.
+    const std::string failure_path =
+        (std::filesystem::path(config.output_directory) / "failed.ckpt").string();
+    sim.set_failure_handler([failure_path](const Simulation& s) {
+      try {
+        CheckpointWriter::write(s, failure_path);
+        fmt::print(stderr, "mesopart: wrote the last state to '{}'\n", failure_path);
+      } catch (const Error& e) {
+        fmt::print(stderr, "mesopart: could not write the last state: {}\n", e.what());
+      }
+    });
+    const std::uint64_t start_step = sys.step;
+    const std::uint64_t steps = total - start_step;
+    Progress progress(steps, start_step, config.progress_every, opt->quiet);
+    sim.set_progress([&](std::uint64_t done, std::uint64_t) {
+      progress.update(done, sim.particle_steps_per_second());
+    });
+    const auto t0 = std::chrono::steady_clock::now();
+    sim.run(steps, !build.resume);
+    progress.finish();
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    if (config.checkpoint.enabled && config.checkpoint.write_final) {
+      CheckpointWriter writer(config.checkpoint.path, 0);
+      const std::string path = writer.path_for(sys.step);
+      CheckpointWriter::write(sim, path);
+      fmt::print(stderr, "mesopart: checkpoint '{}'\n", path);
+    }
+    sim.compute_forces({true, true});  // energy and virial of the final state for the summary
+    const ThermoSample t = sim.thermo();
+    fmt::print(stderr,
+               "mesopart: {} steps in {:.3g} s: {:.4g} particle-steps/s; final T = {:.6g}, "
+               "P = {:.6g}\n",
+               steps, wall,
+               wall > 0 ? static_cast<double>(steps) * sys.particles.n_local() / wall : 0.0,
+               t.temperature, t.pressure);
+    return 0;
+  };
+}
+
+}  // namespace mesopart::cli
