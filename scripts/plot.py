@@ -59,7 +59,9 @@ def read_csv(path):
             try:
                 values[i, j] = float(text)
             except ValueError:
-                raise UsageError(f"'{path}' line {i + 2} column '{header[j]}': '{text}' is not a number")
+                raise UsageError(
+                    f"'{path}' line {i + 2} column '{header[j]}': '{text}' is not a number"
+                )
     return header, {name: values[:, j] for j, name in enumerate(header)}
 
 
@@ -127,7 +129,8 @@ def plot_msd(args):
     if not keep.any():
         raise UsageError(f"'{args.csv}' has no row with lag > 0 and msd > 0 to plot")
     fig, ax = plt.subplots(figsize=(6.5, 4.5))
-    ax.loglog(lag[keep], msd[keep], "o-", ms=3, lw=1.2, color="black", label="MSD")
+    style = "o-" if keep.sum() <= 100 else "-"  # markers only while they stay apart
+    ax.loglog(lag[keep], msd[keep], style, ms=3, lw=1.4, color="black", label="MSD")
     for axis, colour in zip("xyz", ("tab:red", "tab:green", "tab:blue")):
         name = f"msd_{axis}"
         if name in table:

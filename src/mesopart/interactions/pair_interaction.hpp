@@ -6,6 +6,7 @@
 // thread count, and energy/virial use fixed-block sums for the same reason.
 #pragma once
 #include <algorithm>
+#include <type_traits>
 #include <vector>
 
 #include "mesopart/core/deterministic_sum.hpp"
@@ -82,25 +83,48 @@ class PairInteraction final : public Interaction {
 
   void compute_half(ParticleData& p, const NeighborList& list, const ForceFlags& flags,
                     ForceTally& tally) const {
-    // Serial: Newton's third law writes to j, and a fixed order keeps results reproducible.
-    const std::size_t n = p.n_local();
-    ForceTally t;
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3 xi = p.x[i];
+    // Newton's third law: each pair once, the force added to i and subtracted from j. The
+    // phased layer schedule keeps the writes to j race-free and their order fixed.
+    const int ns = params_.n_species();
+    const Params* table = &params_(0, 0);
+    const Vec3* x = p.x.data();
+    const int* species = p.species.data();
+    Vec3* f = p.f.data();
+    const auto& offsets = list.offsets();
+    const std::uint32_t* nbr = list.flat().data();
+    const bool want_tally = flags.energy || flags.virial;
+    std::vector<ForceTally> layer_tally(want_tally ? list.n_layers() : 0);
+
+    auto row = [&](std::size_t i, auto with_tally, ForceTally* t) {
+      const Vec3 xi = x[i];
+      const Params* row_params = table + species[i] * ns;
       Vec3 fi{};
-      for (const std::uint32_t j : list.neighbors(i)) {
-        const Vec3 d = xi - p.x[j];
+      for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k) {
+        const std::uint32_t j = nbr[k];
+        const Vec3 d = xi - x[j];
         const double r2 = norm2(d);
         double fr = 0.0, e = 0.0;
-        if (!Kernel::evaluate(r2, params_(p.species[i], p.species[j]), fr, e)) continue;
-        fi += d * fr;
-        p.f[j] -= d * fr;
-        if (flags.energy) t.energy += e;
-        if (flags.virial) t.virial.add_outer(d, d * fr);
+        if (!Kernel::evaluate(r2, row_params[species[j]], fr, e)) continue;
+        const Vec3 fij = d * fr;
+        fi += fij;
+        f[j] -= fij;
+        if constexpr (decltype(with_tally)::value) {
+          t->energy += e;
+          t->virial.add_outer(d, fij);
+        }
       }
-      p.f[i] += fi;
+      f[i] += fi;
+    };
+    if (!want_tally) {
+      for_each_row_in_phases(list, [&](std::size_t i, std::size_t) {
+        row(i, std::false_type{}, nullptr);
+      });
+      return;
     }
-    tally += t;
+    for_each_row_in_phases(list, [&](std::size_t i, std::size_t layer) {
+      row(i, std::true_type{}, &layer_tally[layer]);
+    });
+    for (const ForceTally& t : layer_tally) tally += t;
   }
 
   PairTable<Params> params_;

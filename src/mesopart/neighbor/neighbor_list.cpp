@@ -129,6 +129,21 @@ void NeighborList::build(const ParticleData& p, const Box& box) {
     std::copy(block_neighbors[b].begin(), block_neighbors[b].end(),
               neighbors_.begin() + offsets_[b * kRowBlock]);
 
+  // Rows by z layer of cells (counting sort keeps index order inside a layer).
+  const auto n_layers = static_cast<std::size_t>(grid_.cells(2));
+  layer_start_.assign(n_layers + 1, 0);
+  std::vector<std::uint32_t> layer_of(nl);
+  for (std::size_t i = 0; i < nl; ++i) {
+    layer_of[i] = static_cast<std::uint32_t>(grid_.coords(p.x[i])[2]);
+    ++layer_start_[layer_of[i] + 1];
+  }
+  for (std::size_t l = 0; l < n_layers; ++l) layer_start_[l + 1] += layer_start_[l];
+  layer_rows_.resize(nl);
+  {
+    std::vector<std::uint32_t> fill(layer_start_.begin(), layer_start_.end() - 1);
+    for (std::size_t i = 0; i < nl; ++i) layer_rows_[fill[layer_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+
   x_ref_.assign(p.x.begin(), p.x.begin() + static_cast<std::ptrdiff_t>(nl));
   box_ref_ = box.lengths();
   ++builds_;

@@ -71,22 +71,49 @@ class NeighborList {
   /// The interaction cut-off (without skin) this list uses for particles i and j.
   double pair_cutoff(const ParticleData& p, std::size_t i, std::size_t j) const;
 
+  /// Rows grouped by the z layer of cells they sit in: layer L holds rows
+  /// layer_rows()[layer_start()[L] .. layer_start()[L+1]). A row only touches particles in
+  /// layers L-1..L+1 (cells are at least cut-off + skin wide), so layers L, L+3, L+6, ... can
+  /// run on different threads at once; with a fixed layer order every force is summed in the
+  /// same order for any thread count (see for_each_row_in_phases).
+  const std::vector<std::uint32_t>& layer_start() const { return layer_start_; }
+  const std::vector<std::uint32_t>& layer_rows() const { return layer_rows_; }
+  std::size_t n_layers() const { return layer_start_.empty() ? 0 : layer_start_.size() - 1; }
+
   /// State needed to resume exactly: build count and reference positions/box.
   void save_state(ByteWriter& w) const;
   void load_state(ByteReader& r);
 
  private:
   double skin_ = 0.3;
-  NeighborStorage storage_ = NeighborStorage::full;
+  NeighborStorage storage_ = NeighborStorage::half;
   PairTable<double> species_cutoff_;
   double radius_factor_ = 0.0;
   std::function<bool(std::size_t, std::size_t)> exclude_;
 
   CellGrid grid_;
   std::vector<std::uint32_t> offsets_, neighbors_;
+  std::vector<std::uint32_t> layer_start_, layer_rows_;
   std::vector<Vec3> x_ref_;
   Vec3 box_ref_;
   std::uint64_t builds_ = 0;
 };
+
+/// Calls visit(i, layer) for every row i, in three phases of z layers (L % 3 == 0, 1, 2);
+/// within a phase, layers run in parallel and each layer's rows run in order on one thread.
+/// Writes from a row to its neighbours j never collide across threads, and every particle
+/// receives its contributions in one fixed order: half-list pair loops with Newton's third
+/// law are then thread-parallel AND bit-identical for any thread count.
+template <class Visit>
+void for_each_row_in_phases(const NeighborList& list, Visit&& visit) {
+  const auto& start = list.layer_start();
+  const auto& rows = list.layer_rows();
+  const std::size_t n_layers = list.n_layers();
+  for (std::size_t phase = 0; phase < 3; ++phase) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t layer = phase; layer < n_layers; layer += 3)
+      for (std::uint32_t k = start[layer]; k < start[layer + 1]; ++k) visit(rows[k], layer);
+  }
+}
 
 }  // namespace mesopart

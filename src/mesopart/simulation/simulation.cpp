@@ -161,12 +161,20 @@ void Simulation::check_kicks() const {
   for (std::size_t i = 0; i < p.n_local(); ++i) {
     const double kick = norm(p.f[i]) * dt2 / (2.0 * p.mass[i]);
     if (kick <= limit) continue;
+    // Find the closest listed partner (either side of a half-list pair, ghosts included).
     std::size_t nearest = i;
     double best = HUGE_VAL;
-    if (list_.storage() == NeighborStorage::full)
-      for (const std::uint32_t j : list_.neighbors(i)) {
-        const double r2 = norm2(p.x[j] - p.x[i]);
-        if (r2 < best) { best = r2; nearest = j; }
+    const std::size_t nl = p.n_local();
+    auto source = [&](std::size_t k) { return k < nl ? k : p.ghost_source[k - nl]; };
+    for (std::size_t a = 0; a < list_.rows(); ++a)
+      for (const std::uint32_t b : list_.neighbors(a)) {
+        const bool a_is_i = a == i, b_is_i = source(b) == i;
+        if (!a_is_i && !b_is_i) continue;
+        const double r2 = norm2(p.x[b] - p.x[a]);
+        if (r2 < best) {
+          best = r2;
+          nearest = a_is_i ? source(b) : a;
+        }
       }
     const std::string pair =
         nearest != i ? fmt::format("particles tag {} and tag {} overlap (distance {:.4g}); ",

@@ -1,0 +1,69 @@
+// Extended XYZ (extxyz) trajectories: a writer for the local particles of a System and a reader
+// that turns frames written by us, ASE, OVITO or QUIP into plain arrays (Frame). Analysis code
+// sees only Box + arrays, so Frame and the reader live here in io and analysis stays independent.
+// Format: line 1 = N, line 2 = key=value pairs (Lattice, Origin, Properties, pbc, Time, Step).
+#pragma once
+#include <cstdint>
+#include <fstream>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "mesopart/core/box.hpp"
+#include "mesopart/core/vec3.hpp"
+#include "mesopart/particles/species.hpp"
+#include "mesopart/particles/system.hpp"
+
+namespace mesopart {
+
+/// Writes one frame of the local particles (ghosts are skipped): columns
+/// id:I:1 species:S:1 pos:R:3 velo:R:3 radius:R:1 mass:R:1 image:I:3, positions as stored
+/// (wrapped), every double in its shortest round-trip form. Species names must not contain
+/// whitespace or quotes (Error otherwise).
+void write_extxyz_frame(std::ostream& out, const System& system);
+
+/// One frame as read from a file. Arrays of absent optional columns are left empty and their
+/// has_* flag is false; `species` and `x` are always filled.
+struct Frame {
+  Box box;
+  std::uint64_t step = 0;  ///< Step=, 0 when absent
+  double time = 0.0;       ///< Time=, 0 when absent
+  std::vector<std::int64_t> id;
+  std::vector<std::string> species;
+  std::vector<Vec3> x, v;
+  std::vector<double> radius, mass;
+  std::vector<Image> image;
+  bool has_velocity = false, has_radius = false, has_mass = false, has_image = false,
+       has_id = false;
+};
+
+/// Reads the frames of an extxyz file one by one. Columns may come in any order and of types
+/// S/R/I/L; species (also named element/symbol/symbols/type/atom_types) and pos are required;
+/// id, velo, radius, mass and image (or OVITO's map_shift) are used when present; other columns
+/// are checked against their type and skipped. A missing pbc means
+/// periodic; a missing Lattice is an error. Only orthorhombic lattices are accepted. Every
+/// parse error is an Error whose where() is "<file>:<line>".
+class ExtxyzReader {
+ public:
+  explicit ExtxyzReader(const std::string& path);
+  /// Reads the next frame into `frame`; false at the end of the file.
+  bool next(Frame& frame);
+
+ private:
+  bool read_line(std::string& line);
+  std::string where() const;
+  std::string where(std::size_t line) const;
+
+  std::string path_;
+  std::ifstream in_;
+  std::size_t line_number_ = 0;  ///< lines read so far (1-based number of the last one)
+};
+
+/// Builds a System from a frame: box, step and time from the frame; species names looked up in
+/// `species` (unknown names are added with the Species defaults), which is then copied into the
+/// System; mass and radius from the frame when present, else the species defaults; tags from
+/// id when present, else 0..N-1; image counters kept. Positions outside the box on a periodic
+/// axis are wrapped in with the crossings added to the image, so the unwrapped position holds.
+System system_from_frame(const Frame& frame, SpeciesTable& species);
+
+}  // namespace mesopart

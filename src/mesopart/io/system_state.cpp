@@ -1,0 +1,133 @@
+#include "mesopart/io/system_state.hpp"
+
+#include <fmt/format.h>
+
+#include "mesopart/core/error.hpp"
+
+namespace mesopart {
+
+namespace {
+
+// A section marker guards against reading a payload whose sections are out of order.
+constexpr std::uint32_t kSystemSectionMarker = 0x53595331;  // "SYS1"
+
+/// Writes the first n entries of `values` in ByteWriter::put_vector's layout (count, raw bytes),
+/// so ByteReader::get_vector reads them back; copying the local part first is avoided.
+template <class T>
+void put_prefix(ByteWriter& out, const std::vector<T>& values, std::size_t n) {
+  out.put<std::uint64_t>(n);
+  const auto* p = reinterpret_cast<const unsigned char*>(values.data());
+  out.bytes().insert(out.bytes().end(), p, p + sizeof(T) * n);
+}
+
+template <class T>
+std::vector<T> get_sized(ByteReader& in, std::size_t n, const char* name) {
+  std::vector<T> values = in.get_vector<T>();
+  if (values.size() != n)
+    throw Error(
+        fmt::format("checkpoint holds {} particles but {} entries of '{}'", n, values.size(), name),
+        "checkpoint", "the file is corrupt or was written by another version");
+  return values;
+}
+
+}  // namespace
+
+void save_system(ByteWriter& out, const System& system) {
+  out.put(kSystemSectionMarker);
+  out.put(system.box.lo());
+  out.put(system.box.hi());
+  for (int d = 0; d < 3; ++d) out.put<std::uint8_t>(system.box.periodic(d) ? 1 : 0);
+
+  out.put<std::uint64_t>(static_cast<std::uint64_t>(system.species.size()));
+  for (const Species& s : system.species.all()) {
+    out.put_string(s.name);
+    out.put(s.mass);
+    out.put(s.radius);
+  }
+
+  out.put(system.seed);
+  out.put(system.step);
+  out.put(system.time);
+  out.put(system.dt);
+  out.put<std::int32_t>(system.constrained_dof);
+
+  const ParticleData& p = system.particles;
+  const std::size_t n = p.n_local();
+  put_prefix(out, p.x, n);
+  put_prefix(out, p.v, n);
+  put_prefix(out, p.f, n);
+  put_prefix(out, p.omega, n);
+  put_prefix(out, p.torque, n);
+  put_prefix(out, p.mass, n);
+  put_prefix(out, p.radius, n);
+  put_prefix(out, p.species, n);
+  put_prefix(out, p.tag, n);
+  put_prefix(out, p.image, n);
+}
+
+void load_system(ByteReader& in, System& system) {
+  if (in.get<std::uint32_t>() != kSystemSectionMarker)
+    throw Error("checkpoint payload does not start with a System section", "checkpoint",
+                "the file is corrupt or was written by another version");
+  const auto lo = in.get<Vec3>();
+  const auto hi = in.get<Vec3>();
+  std::array<bool, 3> periodic{};
+  for (int d = 0; d < 3; ++d) periodic[static_cast<std::size_t>(d)] = in.get<std::uint8_t>() != 0;
+  Box box(lo, hi, periodic);
+
+  SpeciesTable species;
+  const auto n_species = in.get<std::uint64_t>();
+  for (std::uint64_t k = 0; k < n_species; ++k) {
+    Species s;
+    s.name = in.get_string();
+    s.mass = in.get<double>();
+    s.radius = in.get<double>();
+    species.add(s);
+  }
+
+  const auto seed = in.get<std::uint64_t>();
+  const auto step = in.get<std::uint64_t>();
+  const auto time = in.get<double>();
+  const auto dt = in.get<double>();
+  const auto constrained_dof = in.get<std::int32_t>();
+
+  std::vector<Vec3> x = in.get_vector<Vec3>();
+  const std::size_t n = x.size();
+  std::vector<Vec3> v = get_sized<Vec3>(in, n, "v");
+  std::vector<Vec3> f = get_sized<Vec3>(in, n, "f");
+  std::vector<Vec3> omega = get_sized<Vec3>(in, n, "omega");
+  std::vector<Vec3> torque = get_sized<Vec3>(in, n, "torque");
+  std::vector<double> mass = get_sized<double>(in, n, "mass");
+  std::vector<double> radius = get_sized<double>(in, n, "radius");
+  std::vector<int> species_index = get_sized<int>(in, n, "species");
+  std::vector<std::int64_t> tag = get_sized<std::int64_t>(in, n, "tag");
+  std::vector<Image> image = get_sized<Image>(in, n, "image");
+  for (std::size_t i = 0; i < n; ++i)
+    if (species_index[i] < 0 || species_index[i] >= species.size())
+      throw Error(fmt::format("particle with tag {} has species index {}, but the checkpoint "
+                              "defines {} species",
+                              tag[i], species_index[i], species.size()),
+                  "checkpoint", "the file is corrupt");
+
+  // Rebuild through ParticleData::add so its local count is right, then restore the arrays
+  // that add() initialises to zero.
+  ParticleData particles;
+  for (std::size_t i = 0; i < n; ++i)
+    particles.add(x[i], v[i], mass[i], radius[i], species_index[i], tag[i]);
+  particles.f = std::move(f);
+  particles.omega = std::move(omega);
+  particles.torque = std::move(torque);
+  particles.image = std::move(image);
+
+  // Assign only after everything was read, so a failed load leaves `system` untouched.
+  system.box = box;
+  system.species = std::move(species);
+  system.seed = seed;
+  system.step = step;
+  system.time = time;
+  system.dt = dt;
+  system.constrained_dof = constrained_dof;
+  system.particles = std::move(particles);
+}
+
+}  // namespace mesopart

@@ -1,0 +1,386 @@
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+
+#include "mesopart/core/error.hpp"
+#include "mesopart/core/random.hpp"
+#include "mesopart/io/extxyz.hpp"
+
+using namespace mesopart;
+namespace fs = std::filesystem;
+
+namespace {
+
+class ScratchDir {
+ public:
+  ScratchDir() {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    path_ = fs::temp_directory_path() / ("mesopart_io_" + std::string(info->test_suite_name()) +
+                                         "_" + info->name() + "_" + std::to_string(::getpid()));
+    fs::remove_all(path_);
+    fs::create_directories(path_);
+  }
+  ~ScratchDir() { fs::remove_all(path_); }
+  std::string file(const std::string& name) const { return (path_ / name).string(); }
+  /// Writes `text` to `name` and returns its path.
+  std::string write(const std::string& name, const std::string& text) const {
+    std::ofstream(file(name), std::ios::binary) << text;
+    return file(name);
+  }
+
+ private:
+  fs::path path_;
+};
+
+bool same_bits(double a, double b) {
+  return std::memcmp(&a, &b, sizeof a) == 0;
+}
+bool same_bits(const Vec3& a, const Vec3& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.z, b.z);
+}
+
+/// Random doubles of every size (so the shortest-repr writer is exercised on long mantissas,
+/// tiny and huge exponents, negative zero), one bounded axis and non-zero origin.
+System sample_system(int n, std::uint64_t step) {
+  System s;
+  s.box = Box({-2.5, 0.0, -4.0}, {7.5, 12.25, 4.0}, {true, true, false});
+  s.species.add({"A", 1.0, 0.5});
+  s.species.add({"Big_grain", 8.0, 1.0});
+  s.step = step;
+  s.time = 0.005 * static_cast<double>(step) + 1e-13;
+  CounterRng rng(11, StreamId::lattice_jitter, step);
+  const auto u = [&](double lo, double hi) { return lo + (hi - lo) * rng.uniform(); };
+  for (int i = 0; i < n; ++i) {
+    const Vec3 x{u(-2.5, 7.5), u(0.0, 12.25), u(-4.0, 4.0)};
+    const Vec3 v{u(-1, 1) * 1e-200, u(-1, 1) * 1e150, i == 0 ? -0.0 : u(-5, 5)};
+    const std::size_t k = s.particles.add(x, v, u(0.1, 10), u(0.1, 1), i % 2, 3 * i + 1);
+    s.particles.image[k] = {i, -i, 0};
+  }
+  return s;
+}
+
+std::string frame_text(const System& s) {
+  std::ostringstream out;
+  write_extxyz_frame(out, s);
+  return out.str();
+}
+
+void expect_frame_matches(const Frame& frame, const System& s) {
+  EXPECT_EQ(frame.box.lo(), s.box.lo());
+  EXPECT_EQ(frame.box.hi(), s.box.hi());
+  EXPECT_EQ(frame.box.periodic(), s.box.periodic());
+  EXPECT_EQ(frame.step, s.step);
+  EXPECT_TRUE(same_bits(frame.time, s.time));
+  ASSERT_TRUE(frame.has_id && frame.has_velocity && frame.has_radius && frame.has_mass &&
+              frame.has_image);
+  const ParticleData& p = s.particles;
+  ASSERT_EQ(frame.x.size(), p.n_local());
+  for (std::size_t i = 0; i < p.n_local(); ++i) {
+    SCOPED_TRACE(i);
+    EXPECT_EQ(frame.id[i], p.tag[i]);
+    EXPECT_EQ(frame.species[i], s.species[p.species[i]].name);
+    EXPECT_TRUE(same_bits(frame.x[i], p.x[i]));
+    EXPECT_TRUE(same_bits(frame.v[i], p.v[i]));
+    EXPECT_TRUE(same_bits(frame.radius[i], p.radius[i]));
+    EXPECT_TRUE(same_bits(frame.mass[i], p.mass[i]));
+    EXPECT_EQ(frame.image[i], p.image[i]);
+  }
+}
+
+/// Reads every frame of `path`, expects an Error on the way, and checks where() and message.
+void expect_read_error(const std::string& path, std::size_t line, const std::string& needle) {
+  ExtxyzReader reader(path);
+  Frame frame;
+  try {
+    while (reader.next(frame)) {
+    }
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), path + ":" + std::to_string(line)) << e.what();
+    EXPECT_NE(e.message().find(needle), std::string::npos)
+        << "message '" << e.message() << "' lacks '" << needle << "'";
+    return;
+  }
+  ADD_FAILURE() << "expected an Error containing '" << needle << "'";
+}
+
+const std::string kHeader =
+    "Lattice=\"10 0 0 0 10 0 0 0 10\" Properties=species:S:1:pos:R:3 pbc=\"T T T\"\n";
+
+}  // namespace
+
+TEST(Extxyz, HeaderLineFollowsExtxyzConventions) {
+  System s;
+  s.box = Box({-1, 0, 2}, {1, 3, 6.5}, {true, true, false});
+  s.species.add({"Ar", 1.0, 0.5});
+  s.step = 40;
+  s.time = 0.2;
+  s.particles.add({0.25, 1.5, 3.0}, {0.1, -0.2, 0.0}, 39.948, 0.5, 0, 7);
+  s.particles.image[0] = {1, 0, -2};
+  EXPECT_EQ(frame_text(s),
+            "1\n"
+            "Lattice=\"2 0 0 0 3 0 0 0 4.5\" Origin=\"-1 0 2\" "
+            "Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:1:mass:R:1:image:I:3 "
+            "Time=0.2 Step=40 pbc=\"T T F\"\n"
+            "7 Ar 0.25 1.5 3 0.1 -0.2 0 0.5 39.948 1 0 -2\n");
+}
+
+TEST(Extxyz, WriteReadRoundTripIsBitExact) {
+  ScratchDir dir;
+  const System s = sample_system(200, 12);
+  const std::string path = dir.write("traj.xyz", frame_text(s));
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  expect_frame_matches(frame, s);
+  EXPECT_FALSE(reader.next(frame));
+}
+
+TEST(Extxyz, GhostsAreNotWritten) {
+  System s = sample_system(5, 0);
+  s.particles.add_ghost(0, {1, 0, 0}, s.box);
+  const std::string text = frame_text(s);
+  EXPECT_EQ(text.substr(0, 2), "5\n");
+  EXPECT_EQ(std::count(text.begin(), text.end(), '\n'), 7);
+}
+
+TEST(Extxyz, MultipleFramesReadInOrder) {
+  ScratchDir dir;
+  const System a = sample_system(3, 0), b = sample_system(0, 100), c = sample_system(7, 200);
+  const std::string path =
+      dir.write("multi.xyz", frame_text(a) + frame_text(b) + frame_text(c) + "\n");
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  expect_frame_matches(frame, a);
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.step, 100u);
+  EXPECT_TRUE(frame.x.empty());
+  ASSERT_TRUE(reader.next(frame));
+  expect_frame_matches(frame, c);
+  EXPECT_FALSE(reader.next(frame));  // the trailing blank line is not a frame
+}
+
+TEST(Extxyz, AnyColumnOrderOptionalColumnsAndDefaults) {
+  ScratchDir dir;
+  const std::string path = dir.write(
+      "ase.xyz",
+      "2\n"
+      "Properties=pos:R:3:charge:R:1:fixed:L:1:element:S:1:tag:I:1:velo:R:3 "
+      "Lattice=\"4.0 0.0 0.0 0.0 5.0 0.0 0.0 0.0 6.0\" energy=-1.5 comment=\"two atoms\"\r\n"
+      "1.0 2.0 3.0   0.5  T  Cu  4  0.1 0.2 0.3\r\n"
+      "+1.5e0 -2 3e-1 -0.5 F Zn -4 -1 -2 -3\r\n");
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.box.lo(), (Vec3{0, 0, 0}));  // Origin missing -> 0
+  EXPECT_EQ(frame.box.hi(), (Vec3{4, 5, 6}));
+  EXPECT_TRUE(frame.box.periodic(0) && frame.box.periodic(1) && frame.box.periodic(2));
+  EXPECT_EQ(frame.step, 0u);
+  EXPECT_FALSE(frame.has_id || frame.has_mass || frame.has_radius || frame.has_image);
+  EXPECT_TRUE(frame.id.empty() && frame.mass.empty());
+  ASSERT_TRUE(frame.has_velocity);
+  EXPECT_EQ(frame.species, (std::vector<std::string>{"Cu", "Zn"}));
+  EXPECT_EQ(frame.x[1], (Vec3{1.5, -2, 0.3}));
+  EXPECT_EQ(frame.v[0], (Vec3{0.1, 0.2, 0.3}));
+  EXPECT_FALSE(reader.next(frame));
+}
+
+TEST(Extxyz, OvitoStyleQuotedPropertiesNumericTypeAndMapShift) {
+  ScratchDir dir;
+  const std::string path =
+      dir.write("ovito.xyz",
+                "1\n"
+                "Lattice=\"2 0 0 0 2 0 0 0 2\" Origin=\"-1 -1 -1\" pbc=\"1 1 0\" "
+                "Properties=\"type:I:1:pos:R:3:map_shift:I:3:omega:R:3\" Timestep=5\n"
+                "2 0.5 -0.5 0.25 1 -2 0 0 0 1\n");
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.species[0], "2");
+  EXPECT_EQ(frame.box.lo(), (Vec3{-1, -1, -1}));
+  EXPECT_EQ(frame.box.hi(), (Vec3{1, 1, 1}));
+  EXPECT_TRUE(frame.box.periodic(1));
+  EXPECT_FALSE(frame.box.periodic(2));
+  ASSERT_TRUE(frame.has_image);
+  EXPECT_EQ(frame.image[0], (Image{1, -2, 0}));
+}
+
+TEST(Extxyz, MissingPropertiesMeansSpeciesAndPos) {
+  ScratchDir dir;
+  const std::string path =
+      dir.write("plain.xyz", "1\nLattice=\"3 0 0 0 3 0 0 0 3\" pbc=\"F T F\"\nH 0.5 1.0 1.5\n");
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.species[0], "H");
+  EXPECT_EQ(frame.x[0], (Vec3{0.5, 1.0, 1.5}));
+  EXPECT_FALSE(frame.box.periodic(0));
+  EXPECT_TRUE(frame.box.periodic(1));
+  EXPECT_FALSE(frame.box.periodic(2));
+}
+
+TEST(Extxyz, WrongColumnCountNamesLineAndProperties) {
+  ScratchDir dir;
+  // Frame 1 is fine (lines 1-3); in frame 2 the second atom (line 7) lacks two fields.
+  const std::string path = dir.write(
+      "traj.xyz", "1\n" + kHeader + "A 1 2 3\n" + "2\n" + kHeader + "A 1 2 3\n" + "A 1\n");
+  expect_read_error(path, 7, "expected 4 columns (Properties=species:S:1:pos:R:3), found 2");
+}
+
+TEST(Extxyz, WrittenFileColumnCountMessage) {
+  ScratchDir dir;
+  std::string text = frame_text(sample_system(3, 0));
+  const auto line4 = text.find('\n', text.find('\n', text.find('\n') + 1) + 1) + 1;
+  text.erase(text.rfind(' ', text.find('\n', line4)), std::string::npos);  // cut line 4's tail
+  text += "\n";
+  const std::string path = dir.write("cut.xyz", text);
+  expect_read_error(path, 4,
+                    "expected 13 columns (Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:"
+                    "1:mass:R:1:image:I:3), found 12");
+}
+
+TEST(Extxyz, BadNumberNamesColumn) {
+  ScratchDir dir;
+  const std::string path = dir.write("bad.xyz", "2\n" + kHeader + "A 1 2 3\nA 1 2x 3\n");
+  expect_read_error(path, 4, "column 'pos' (field 3 of 4): cannot read '2x' as a real number");
+}
+
+TEST(Extxyz, BadIntegerInIdColumn) {
+  ScratchDir dir;
+  const std::string path = dir.write(
+      "bad_id.xyz",
+      "1\nLattice=\"3 0 0 0 3 0 0 0 3\" Properties=id:I:1:species:S:1:pos:R:3\n1.5 A 0 0 0\n");
+  expect_read_error(path, 3, "column 'id' (field 1 of 5): cannot read '1.5' as an integer");
+}
+
+TEST(Extxyz, MissingLattice) {
+  ScratchDir dir;
+  const std::string path = dir.write(
+      "nolattice.xyz", "1\n" + kHeader + "A 1 2 3\n1\nProperties=species:S:1:pos:R:3\nA 0 0 0\n");
+  expect_read_error(path, 5, "no Lattice key");
+}
+
+TEST(Extxyz, PropertiesWithoutPos) {
+  ScratchDir dir;
+  const std::string path = dir.write(
+      "nopos.xyz", "1\nLattice=\"3 0 0 0 3 0 0 0 3\" Properties=species:S:1:velo:R:3\nA 0 0 0\n");
+  expect_read_error(path, 2, "no 'pos' column");
+}
+
+TEST(Extxyz, PropertiesWithoutSpecies) {
+  ScratchDir dir;
+  const std::string path =
+      dir.write("nospecies.xyz", "1\nLattice=\"3 0 0 0 3 0 0 0 3\" Properties=pos:R:3\n0 0 0\n");
+  expect_read_error(path, 2, "no 'species' column");
+}
+
+TEST(Extxyz, TruncatedFrame) {
+  ScratchDir dir;
+  const std::string path = dir.write("short.xyz", "3\n" + kHeader + "A 1 2 3\nA 1 2 3\n");
+  expect_read_error(path, 5, "file ends after 2 of the 3 atom lines");
+}
+
+TEST(Extxyz, TruncatedAfterCount) {
+  ScratchDir dir;
+  const std::string path = dir.write("count_only.xyz", "1\n" + kHeader + "A 1 2 3\n4\n");
+  expect_read_error(path, 5, "comment line");
+}
+
+TEST(Extxyz, BadAtomCount) {
+  ScratchDir dir;
+  const std::string path = dir.write("count.xyz", "1\n" + kHeader + "A 1 2 3\nthree\n");
+  expect_read_error(path, 4, "expected the number of atoms");
+}
+
+TEST(Extxyz, MalformedHeaderValues) {
+  ScratchDir dir;
+  struct Case {
+    std::string comment, needle;
+  };
+  const Case cases[] = {
+      {"Lattice=\"3 0 0 0 3 0 0 0\" Properties=species:S:1:pos:R:3",
+       "Lattice: expected 9 numbers, found 8"},
+      {"Lattice=\"3 0 0 0.5 3 0 0 0 3\"", "only orthorhombic"},
+      {"Lattice=\"3 0 0 0 -3 0 0 0 3\"", "the y length is -3"},
+      {"Lattice=\"3 0 0 0 3 0 0 0 3\" pbc=\"T X T\"", "pbc: cannot read 'X'"},
+      {"Lattice=\"3 0 0 0 3 0 0 0 3\" Origin=\"1 2\"", "Origin: expected 3 numbers"},
+      {"Lattice=\"3 0 0 0 3 0 0 0 3\" Step=ten", "Step: cannot read 'ten'"},
+      {"Lattice=\"3 0 0 0 3 0 0 0 3\" Properties=species:S:1:pos:X:3", "type 'X'"},
+      {"Lattice=\"3 0 0 0 3 0 0 0 3\" Properties=species:S:1:pos:R", "name:type:ncols triples"},
+      {"Lattice=\"3 0 0 0 3 0 0 0 3\" Properties=species:S:1:pos:R:2", "'pos' must be R:3"},
+      {"Lattice=\"3 0 0 0 3 0 0 0 3\" comment=\"open", "unterminated quote"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.comment);
+    expect_read_error(dir.write("h.xyz", "1\n" + c.comment + "\nA 0 0 0\n"), 2, c.needle);
+  }
+}
+
+TEST(Extxyz, SystemFromFrameRoundTrip) {
+  ScratchDir dir;
+  const System s = sample_system(40, 3);
+  const std::string path = dir.write("traj.xyz", frame_text(s));
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  SpeciesTable table;
+  table.add({"Big_grain", 99.0, 9.0});  // known names keep their index; frame values win
+  const System back = system_from_frame(frame, table);
+  ASSERT_EQ(table.size(), 2);
+  EXPECT_EQ(table[1].name, "A");  // unknown name added
+  EXPECT_EQ(back.species.size(), 2);
+  EXPECT_EQ(back.step, 3u);
+  EXPECT_EQ(back.box.hi(), s.box.hi());
+  const ParticleData& p = s.particles;
+  const ParticleData& q = back.particles;
+  ASSERT_EQ(q.n_local(), p.n_local());
+  for (std::size_t i = 0; i < p.n_local(); ++i) {
+    EXPECT_TRUE(same_bits(q.x[i], p.x[i]));
+    EXPECT_TRUE(same_bits(q.v[i], p.v[i]));
+    EXPECT_EQ(q.mass[i], p.mass[i]);
+    EXPECT_EQ(q.radius[i], p.radius[i]);
+    EXPECT_EQ(q.tag[i], p.tag[i]);
+    EXPECT_EQ(q.image[i], p.image[i]);
+    EXPECT_EQ(back.species[q.species[i]].name, s.species[p.species[i]].name);
+  }
+}
+
+TEST(Extxyz, SystemFromFrameDefaultsAndWrapping) {
+  Frame frame;
+  frame.box = Box({0, 0, 0}, {10, 10, 10}, {true, true, false});
+  frame.species = {"B", "C", "B"};
+  frame.x = {{1, 2, 3}, {12.5, -1, 4}, {9, 9, 9}};
+  SpeciesTable table;
+  table.add({"B", 2.0, 0.7});
+  const System s = system_from_frame(frame, table);
+  ASSERT_EQ(s.particles.n_local(), 3u);
+  EXPECT_EQ(s.particles.tag, (std::vector<std::int64_t>{0, 1, 2}));  // no id -> 0..N-1
+  EXPECT_EQ(s.particles.mass[0], 2.0);                               // species default
+  EXPECT_EQ(s.particles.radius[2], 0.7);
+  EXPECT_EQ(s.particles.species[1], 1);
+  EXPECT_EQ(s.species[1].name, "C");
+  EXPECT_EQ(s.particles.mass[1], Species{}.mass);
+  // Outside the periodic box: wrapped in, crossing counted, unwrapped position kept.
+  EXPECT_EQ(s.particles.x[1], (Vec3{2.5, 9, 4}));
+  EXPECT_EQ(s.particles.image[1], (Image{1, -1, 0}));
+
+  frame.has_id = true;
+  frame.id = {5, 6, 5};
+  EXPECT_THROW(system_from_frame(frame, table), Error);  // duplicate id
+}
+
+TEST(Extxyz, RefusesSpeciesNameWithSpace) {
+  System s;
+  s.species.add({"big grain", 1, 1});
+  std::ostringstream out;
+  EXPECT_THROW(write_extxyz_frame(out, s), Error);
+}
+
+TEST(Extxyz, MissingFile) {
+  EXPECT_THROW(ExtxyzReader("/nonexistent/dir/traj.xyz"), Error);
+}
