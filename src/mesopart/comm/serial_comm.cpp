@@ -1,3 +1,4 @@
+#include "mesopart/core/parallel.hpp"
 #include "mesopart/comm/serial_comm.hpp"
 
 #include <fmt/format.h>
@@ -43,7 +44,7 @@ void SerialComm::update_ghosts(ParticleData& p, const Box& box) const {
   const Vec3 l = box.lengths();
   const std::size_t nl = p.n_local();
   const std::size_t ng = p.n_ghost();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (ng >= kParallelMinimum)
   for (std::size_t g = 0; g < ng; ++g) {
     const std::uint32_t s = p.ghost_source[g];
     const GhostShift& sh = p.ghost_shift[g];

@@ -1,3 +1,4 @@
+#include "mesopart/core/parallel.hpp"
 #include "mesopart/integrators/berendsen.hpp"
 
 #include <cmath>
@@ -20,7 +21,7 @@ void Berendsen::final_integrate(System& system, const ForceTally& tally) {
   const double lambda2 = 1.0 + (system.dt / tau_) * (target_kT_ / t - 1.0);
   const double lambda = std::sqrt(std::max(lambda2, 0.0));
   const std::size_t n = p.n_local();
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
   for (std::size_t i = 0; i < n; ++i) p.v[i] *= lambda;
 }
 

@@ -5,6 +5,7 @@
 // list each row is summed by one thread in list order, so forces are identical for any
 // thread count, and energy/virial use fixed-block sums for the same reason.
 #pragma once
+#include "mesopart/core/parallel.hpp"
 #include <algorithm>
 #include <type_traits>
 #include <vector>
@@ -69,7 +70,7 @@ class PairInteraction final : public Interaction {
     };
 
     if (!flags.energy && !flags.virial) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
       for (std::size_t i = 0; i < n; ++i) row(i, nullptr, nullptr);
       return;
     }

@@ -1,3 +1,4 @@
+#include "mesopart/core/parallel.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
 
 #include <algorithm>
@@ -46,7 +47,7 @@ bool NeighborList::needs_rebuild(const ParticleData& p, const Box& box) const {
   const double allowed2 = allowed * allowed;
   double max2 = 0.0;
   const std::size_t n = p.n_local();
-#pragma omp parallel for reduction(max : max2) schedule(static)
+#pragma omp parallel for reduction(max : max2) schedule(static) if (n >= kParallelMinimum)
   for (std::size_t i = 0; i < n; ++i) {
     const double d2 = norm2(p.x[i] - x_ref_[i]);
     // NaN must force a rebuild (where the caller's checks will catch it), not vanish in max.
@@ -78,7 +79,7 @@ void NeighborList::build(const ParticleData& p, const Box& box) {
   const auto& start = grid_.start();
   const auto& order = grid_.order();
 
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (nl >= kParallelMinimum)
   for (std::size_t b = 0; b < n_blocks; ++b) {
     auto& out = block_neighbors[b];
     out.clear();
@@ -124,7 +125,7 @@ void NeighborList::build(const ParticleData& p, const Box& box) {
   offsets_.assign(nl + 1, 0);
   for (std::size_t i = 0; i < nl; ++i) offsets_[i + 1] = offsets_[i] + counts[i];
   neighbors_.resize(offsets_[nl]);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(static) if (nl >= kParallelMinimum)
   for (std::size_t b = 0; b < n_blocks; ++b)
     std::copy(block_neighbors[b].begin(), block_neighbors[b].end(),
               neighbors_.begin() + offsets_[b * kRowBlock]);

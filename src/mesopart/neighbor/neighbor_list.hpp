@@ -10,6 +10,7 @@
 // The list is rebuilt when some particle has moved more than skin/2 since the last build
 // (box-length changes count towards the displacement).
 #pragma once
+#include "mesopart/core/parallel.hpp"
 #include <cstdint>
 #include <functional>
 #include <span>
@@ -110,7 +111,7 @@ void for_each_row_in_phases(const NeighborList& list, Visit&& visit) {
   const auto& rows = list.layer_rows();
   const std::size_t n_layers = list.n_layers();
   for (std::size_t phase = 0; phase < 3; ++phase) {
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) if (list.rows() >= kParallelMinimum)
     for (std::size_t layer = phase; layer < n_layers; layer += 3)
       for (std::uint32_t k = start[layer]; k < start[layer + 1]; ++k) visit(rows[k], layer);
   }
