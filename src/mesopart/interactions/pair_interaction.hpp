@@ -7,13 +7,23 @@
 #pragma once
 #include "mesopart/core/parallel.hpp"
 #include <algorithm>
+#include <concepts>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "mesopart/core/deterministic_sum.hpp"
 #include "mesopart/interactions/interaction.hpp"
 
 namespace mesopart {
+
+/// A kernel with compile-time variants: `variant(table, count)` picks one from the parameter
+/// table once per evaluation, and `evaluate_variant<V>` is the law specialised for it.
+template <class Kernel>
+concept KernelWithVariants = requires(const typename Kernel::Params* p, double r2, double& x) {
+  { Kernel::variant(p, std::size_t{}) } -> std::convertible_to<int>;
+  { Kernel::template evaluate_variant<0>(r2, *p, x, x) } -> std::convertible_to<bool>;
+};
 
 template <class Kernel>
 class PairInteraction final : public Interaction {
@@ -28,10 +38,17 @@ class PairInteraction final : public Interaction {
 
   void compute(System& system, const NeighborList& list, const ForceFlags& flags,
                ForceTally& tally) override {
-    if (list.storage() == NeighborStorage::full)
+    if (list.storage() == NeighborStorage::full) {
       compute_full(system.particles, list, flags, tally);
-    else
-      compute_half(system.particles, list, flags, tally);
+      return;
+    }
+    if constexpr (KernelWithVariants<Kernel>) {
+      const auto count = static_cast<std::size_t>(params_.n_species() * params_.n_species());
+      dispatch_half(Kernel::variant(&params_(0, 0), count), system.particles, list, flags, tally,
+                    Kernel::kVariants);
+    } else {
+      compute_half<0>(system.particles, list, flags, tally);
+    }
   }
 
   /// Energy of one pair at squared distance r2 (for tests and diagnostics).
@@ -82,6 +99,23 @@ class PairInteraction final : public Interaction {
     tally += t;
   }
 
+  /// Runs compute_half with the variant `v` fixed at compile time (0 = the general law).
+  template <std::size_t M>
+  void dispatch_half(int v, ParticleData& p, const NeighborList& list, const ForceFlags& flags,
+                     ForceTally& tally, const int (&variants)[M]) const {
+    dispatch_impl(v, p, list, flags, tally, std::make_index_sequence<M>{}, variants);
+  }
+  template <std::size_t M, std::size_t... I>
+  void dispatch_impl(int v, ParticleData& p, const NeighborList& list, const ForceFlags& flags,
+                     ForceTally& tally, std::index_sequence<I...>, const int (&)[M]) const {
+    const bool done = ((v == Kernel::kVariants[I]
+                            ? (compute_half<Kernel::kVariants[I]>(p, list, flags, tally), true)
+                            : false) ||
+                       ...);
+    if (!done) compute_half<0>(p, list, flags, tally);
+  }
+
+  template <int Variant>
   void compute_half(ParticleData& p, const NeighborList& list, const ForceFlags& flags,
                     ForceTally& tally) const {
     // Newton's third law: each pair once, the force added to i and subtracted from j. The
@@ -105,7 +139,7 @@ class PairInteraction final : public Interaction {
         const Vec3 d = xi - x[j];
         const double r2 = norm2(d);
         double fr = 0.0, e = 0.0;
-        if (!Kernel::evaluate(r2, row_params[species[j]], fr, e)) continue;
+        if (!evaluate<Variant>(r2, row_params[species[j]], fr, e)) continue;
         const Vec3 fij = d * fr;
         fi += fij;
         f[j] -= fij;
@@ -126,6 +160,14 @@ class PairInteraction final : public Interaction {
       row(i, std::true_type{}, &layer_tally[layer]);
     });
     for (const ForceTally& t : layer_tally) tally += t;
+  }
+
+  template <int Variant>
+  static bool evaluate(double r2, const Params& p, double& fr, double& e) {
+    if constexpr (KernelWithVariants<Kernel>)
+      return Kernel::template evaluate_variant<Variant>(r2, p, fr, e);
+    else
+      return Kernel::evaluate(r2, p, fr, e);
   }
 
   PairTable<Params> params_;

@@ -32,16 +32,32 @@ struct InversePower {
     return p;
   }
 
+  /// b^K by repeated squaring, unrolled at compile time.
+  template <int K>
+  static constexpr double pow_k(double b) {
+    if constexpr (K == 0) {
+      return 1.0;
+    } else if constexpr (K == 1) {
+      return b;
+    } else {
+      const double h = pow_k<K / 2>(b);
+      if constexpr (K % 2 == 0)
+        return h * h;
+      else
+        return h * h * b;
+    }
+  }
+
   /// (sigma/r)^n from s2 = sigma^2 / r^2.
   static double power(double s2, const Params& p) {
     if (p.n_int > 0) {
-      // (s2)^(n/2): square-and-multiply over the bits of n/2, one sqrt if n is odd.
-      int k = p.n_int >> 1;
-      double base = s2, result = (p.n_int & 1) ? std::sqrt(s2) : 1.0;
-      while (k) {
-        if (k & 1) result *= base;
+      const int k = p.n_int >> 1;
+      const double odd = (p.n_int & 1) ? std::sqrt(s2) : 1.0;
+      // Larger exponents: square-and-multiply over the bits of n/2.
+      double base = s2, result = odd;
+      for (int bits = k; bits; bits >>= 1) {
+        if (bits & 1) result *= base;
         base *= base;
-        k >>= 1;
       }
       return result;
     }
@@ -53,6 +69,36 @@ struct InversePower {
     evaluate_unshifted(r2, p, force_over_r, energy);
     energy -= p.shift;
     return true;
+  }
+
+  // Compile-time variants (see PairInteraction): when every species pair has the same
+  // exponent from kVariants, the driver instantiates its loop with that exponent fixed, so
+  // (sigma/r)^n becomes a handful of straight-line multiplies. Variant 0 is the general law.
+  static constexpr int kVariants[] = {12, 24, 25, 50};
+  static int variant(const Params* table, std::size_t count) {
+    const int n = table[0].n_int;
+    for (std::size_t k = 1; k < count; ++k)
+      if (table[k].n_int != n) return 0;
+    for (const int v : kVariants)
+      if (v == n) return n;
+    return 0;
+  }
+  template <int N>
+  static bool evaluate_variant(double r2, const Params& p, double& force_over_r,
+                               double& energy) {
+    if constexpr (N == 0) {
+      return evaluate(r2, p, force_over_r, energy);
+    } else {
+      if (r2 >= p.rcut2) return false;
+      const double inv_r2 = 1.0 / r2;
+      const double s2 = p.sigma2 * inv_r2;
+      double u = pow_k<N / 2>(s2);
+      if constexpr (N % 2 == 1) u *= std::sqrt(s2);
+      u *= p.epsilon;
+      energy = u - p.shift;
+      force_over_r = N * u * inv_r2;
+      return true;
+    }
   }
 
  private:
