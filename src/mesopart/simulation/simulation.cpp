@@ -215,8 +215,9 @@ ForceTally Simulation::compute_forces(const ForceFlags& flags) {
 
 void Simulation::run(std::uint64_t steps, bool observe_start) {
   using clock = std::chrono::steady_clock;
+  // Set-up errors (bad configuration) propagate as they are: there is no run state to save.
+  if (!ready_) setup();
   try {
-    if (!ready_) setup();
     for (const auto& o : observers_) o->begin(*this);
     if (observe_start)
       for (const auto& o : observers_)

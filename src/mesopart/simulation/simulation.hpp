@@ -54,6 +54,7 @@ class Simulation {
   /// Stop if one step would move a particle (from rest, by its force) more than this
   /// fraction of the skin: catches exploding overlaps before they happen.
   void set_max_kick_fraction(double f) { max_kick_fraction_ = f; }
+  double max_kick_fraction() const { return max_kick_fraction_; }
 
   /// Checks the set-up, builds ghosts and neighbour list, evaluates forces. Idempotent.
   void setup();

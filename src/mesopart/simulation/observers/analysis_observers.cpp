@@ -11,8 +11,8 @@
 
 namespace mesopart {
 
-RdfObserver::RdfObserver(std::string path, std::uint64_t every, std::uint64_t start,
-                         double r_max, int n_bins, std::vector<std::string> species_names)
+RdfObserver::RdfObserver(std::string path, std::uint64_t every, std::uint64_t start, double r_max,
+                         int n_bins, std::vector<std::string> species_names)
     : Observer(every),
       path_(std::move(path)),
       start_(start),

@@ -17,8 +17,8 @@ namespace mesopart {
 /// (columns as RdfAccumulator::table) in finish().
 class RdfObserver final : public Observer {
  public:
-  RdfObserver(std::string path, std::uint64_t every, std::uint64_t start, double r_max,
-              int n_bins, std::vector<std::string> species_names);
+  RdfObserver(std::string path, std::uint64_t every, std::uint64_t start, double r_max, int n_bins,
+              std::vector<std::string> species_names);
   std::string name() const override { return "rdf"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override;

@@ -1,0 +1,814 @@
+#include "mesopart/simulation/config.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <deque>
+#include <filesystem>
+#include <map>
+#include <numbers>
+#include <optional>
+
+#include "mesopart/core/error.hpp"
+#include "mesopart/integrators/berendsen.hpp"
+#include "mesopart/integrators/velocity_verlet.hpp"
+#include "mesopart/interactions/registry.hpp"
+#include "mesopart/io/extxyz.hpp"
+#include "mesopart/io/toml_schema.hpp"
+#include "mesopart/particles/insertion.hpp"
+#include "mesopart/particles/lattice.hpp"
+#include "mesopart/particles/velocities.hpp"
+#include "mesopart/simulation/observers/analysis_observers.hpp"
+#include "mesopart/simulation/observers/writers.hpp"
+
+namespace mesopart {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+/// Densest sphere packing (fcc/hcp), pi / sqrt(18): a lattice packing fraction must stay below.
+constexpr double kMaxLatticePackingFraction = 0.74;
+/// Random sequential insertion jams near 0.38; 0.5 is refused up front as hopeless.
+constexpr double kMaxRandomPackingFraction = 0.5;
+
+double sphere_volume_factor() {
+  return 4.0 / 3.0 * std::numbers::pi;
+}
+
+std::string quoted(const std::vector<std::string>& names) {
+  std::string s;
+  for (const auto& n : names) s += (s.empty() ? "" : ", ") + fmt::format("'{}'", n);
+  return s;
+}
+
+std::vector<std::string> species_names(const SpeciesTable& species) {
+  std::vector<std::string> names;
+  for (const auto& s : species.all()) names.push_back(s.name);
+  return names;
+}
+
+/// Index of species `name` read from `key` of `t`, with an error that lists the species.
+int species_index(const TomlTable& t, std::string_view key, const std::string& name,
+                  const SpeciesTable& species) {
+  const int k = species.find(name);
+  if (k < 0) {
+    const std::string near = nearest_word(name, species_names(species));
+    t.fail(key, fmt::format("unknown species '{}' in {}", name, t.key_path(key)),
+           near.empty()
+               ? fmt::format("species defined in [[species]]: {}", quoted(species_names(species)))
+               : fmt::format("did you mean '{}'? Species defined in [[species]]: {}", near,
+                             quoted(species_names(species))));
+  }
+  return k;
+}
+
+/// Runs `f`; an Error it throws is re-located at `where` (its message and hint are kept), so a
+/// failure deep in the library points at the input line that caused it.
+template <class F>
+auto located(const std::string& where, F&& f) {
+  try {
+    return f();
+  } catch (const Error& e) {
+    throw Error(e.message(), where, e.hint());
+  }
+}
+
+// ---------------------------------------------------------------------------------------------
+// [[species]], [box]
+
+SpeciesTable read_species(const TomlTable& root) {
+  const std::vector<TomlTable> tables = root.tables("species");
+  if (tables.empty())
+    throw Error("no [[species]] given: at least one species is required", root.where("species"),
+                "add\n  [[species]]\n  name = \"A\"");
+  SpeciesTable species;
+  for (const TomlTable& t : tables) {
+    Species s;
+    s.name = t.required<std::string>("name");
+    if (s.name.empty() || s.name.find_first_of(" \t\"'") != std::string::npos)
+      t.fail("name",
+             fmt::format("{} = \"{}\" is not a valid species name", t.key_path("name"), s.name),
+             "use a non-empty name without spaces or quotes, e.g. \"A\"");
+    if (species.find(s.name) >= 0)
+      t.fail("name", fmt::format("species '{}' is defined twice", s.name));
+    s.mass = t.optional<double>("mass", 1.0, Range::positive());
+    s.radius = t.optional<double>("radius", 0.5, Range::positive());
+    species.add(s);
+    t.finish();
+  }
+  return species;
+}
+
+struct BoxSpec {
+  std::optional<Box> box;  ///< when lengths or lo/hi were given
+  std::array<bool, 3> periodic{true, true, true};
+  bool periodic_given = false;  ///< [box] periodic was given (it then overrides a file's pbc)
+};
+
+BoxSpec read_box(const TomlTable& root) {
+  const TomlTable t = root.table("box");
+  BoxSpec spec{std::nullopt, {true, true, true}, t.has("periodic")};
+  spec.periodic = t.optional<std::array<bool, 3>>("periodic", {true, true, true});
+  const auto lengths = t.find<Vec3>("lengths", Range::positive());
+  const bool has_lo = t.has("lo"), has_hi = t.has("hi");
+  if (lengths) {
+    if (has_lo || has_hi)
+      t.fail(has_lo ? "lo" : "hi",
+             fmt::format("give either {} or lo and hi, not both", t.key_path("lengths")));
+    spec.box = Box({0, 0, 0}, *lengths, spec.periodic);
+  } else if (has_lo || has_hi) {
+    const Vec3 lo = t.required<Vec3>("lo");
+    const Vec3 hi = t.required<Vec3>("hi");
+    for (int d = 0; d < 3; ++d)
+      if (!(hi[d] > lo[d]))
+        t.fail("hi", fmt::format("{} = [{}, {}, {}] must exceed lo = [{}, {}, {}] on every axis "
+                                 "(axis {} does not)",
+                                 t.key_path("hi"), hi.x, hi.y, hi.z, lo.x, lo.y, lo.z, "xyz"[d]));
+    spec.box = Box(lo, hi, spec.periodic);
+  }
+  t.finish();
+  return spec;
+}
+
+// ---------------------------------------------------------------------------------------------
+// [particles]
+
+/// The species a [particles] table fills and how many of each (composition weights given as
+/// relative number fractions, split by largest remainder so the counts add up exactly).
+struct SpeciesMix {
+  std::vector<int> species;
+  std::vector<std::size_t> counts;
+};
+
+SpeciesMix read_mix(const TomlTable& t, const SpeciesTable& table, std::size_t count) {
+  SpeciesMix mix;
+  const auto names = t.optional<std::vector<std::string>>("species", {table[0].name});
+  if (names.empty()) t.fail("species", fmt::format("{} is empty", t.key_path("species")));
+  for (const auto& name : names) {
+    const int k = species_index(t, "species", name, table);
+    if (std::find(mix.species.begin(), mix.species.end(), k) != mix.species.end())
+      t.fail("species",
+             fmt::format("species '{}' is listed twice in {}", name, t.key_path("species")));
+    mix.species.push_back(k);
+  }
+  std::vector<double> weights(names.size(), 1.0);
+  if (names.size() > 1) {
+    weights = t.required<std::vector<double>>("composition", Range::positive());
+    if (weights.size() != names.size())
+      t.fail("composition",
+             fmt::format("{} has {} entries but {} lists {} species", t.key_path("composition"),
+                         weights.size(), t.key_path("species"), names.size()));
+  } else {
+    t.forbid("composition", "it is used only when species lists several names");
+  }
+  double total = 0;
+  for (double w : weights) total += w;
+  std::vector<double> remainder(weights.size());
+  std::size_t assigned = 0;
+  for (std::size_t k = 0; k < weights.size(); ++k) {
+    const double exact = static_cast<double>(count) * weights[k] / total;
+    mix.counts.push_back(static_cast<std::size_t>(std::floor(exact)));
+    remainder[k] = exact - std::floor(exact);
+    assigned += mix.counts.back();
+  }
+  while (assigned < count) {
+    const auto k = static_cast<std::size_t>(std::max_element(remainder.begin(), remainder.end()) -
+                                            remainder.begin());
+    ++mix.counts[k];
+    remainder[k] = -1.0;
+    ++assigned;
+  }
+  return mix;
+}
+
+/// Mean r^3 over the particles of the mix (for volumes from packing fractions).
+double mean_radius_cubed(const SpeciesMix& mix, const SpeciesTable& table) {
+  double sum = 0;
+  std::size_t n = 0;
+  for (std::size_t k = 0; k < mix.species.size(); ++k) {
+    sum += static_cast<double>(mix.counts[k]) * std::pow(table[mix.species[k]].radius, 3);
+    n += mix.counts[k];
+  }
+  return sum / static_cast<double>(n);
+}
+
+/// A cube of the given side with the [box] periodicity.
+Box cube(double length, const BoxSpec& box) {
+  return Box({0, 0, 0}, {length, length, length}, box.periodic);
+}
+
+void fill_lattice(const TomlTable& t, const BoxSpec& box_spec, System& system) {
+  const std::string type_name = t.required_choice("lattice", {"sc", "bcc", "fcc"});
+  const LatticeType type = lattice_type_from_name(type_name);
+  const auto count = t.required<std::uint64_t>("count", Range::positive());
+  const SpeciesMix mix = read_mix(t, system.species, count);
+  Box box;
+  if (box_spec.box) {
+    const char* reason = "the [box] lengths fix the density; give one or the other";
+    t.forbid("number_density", reason);
+    t.forbid("packing_fraction", reason);
+    box = *box_spec.box;
+  } else {
+    const auto density = t.find<double>("number_density", Range::positive());
+    const auto phi =
+        t.find<double>("packing_fraction", Range::open(0.0, kMaxLatticePackingFraction));
+    if (density && phi)
+      t.fail("packing_fraction",
+             fmt::format("give either {} or {}, not both", t.key_path("number_density"),
+                         t.key_path("packing_fraction")));
+    if (!density && !phi)
+      t.fail("count", fmt::format("{} needs {} or {} (or a [box] with lengths) to size the box",
+                                  t.key_path("lattice"), t.key_path("number_density"),
+                                  t.key_path("packing_fraction")));
+    const double rho =
+        density ? *density
+                : *phi / (sphere_volume_factor() * mean_radius_cubed(mix, system.species));
+    box = cube(std::cbrt(static_cast<double>(count) / rho), box_spec);
+  }
+  const std::vector<Vec3> sites =
+      located(t.where("lattice"), [&] { return lattice_for_count(type, count, box); });
+  // Species spread evenly along the site order: each site goes to the species furthest behind
+  // its share (no random numbers, so the crystal is the same for every seed).
+  std::vector<std::size_t> placed(mix.species.size(), 0);
+  for (std::size_t i = 0; i < sites.size(); ++i) {
+    std::size_t best = 0;
+    double best_deficit = -HUGE_VAL;
+    for (std::size_t k = 0; k < mix.species.size(); ++k) {
+      if (placed[k] >= mix.counts[k]) continue;
+      const double deficit = static_cast<double>(mix.counts[k]) * static_cast<double>(i + 1) /
+                                 static_cast<double>(count) -
+                             static_cast<double>(placed[k]);
+      if (deficit > best_deficit) {
+        best_deficit = deficit;
+        best = k;
+      }
+    }
+    ++placed[best];
+    const Species& s = system.species[mix.species[best]];
+    system.particles.add(sites[i], {}, s.mass, s.radius, mix.species[best],
+                         static_cast<std::int64_t>(i));
+  }
+  system.box = box;
+}
+
+RadiusDistribution read_radius_distribution(const TomlTable& t, double species_radius) {
+  const std::string kind =
+      t.optional_choice("radius_distribution", "mono", {"mono", "bidisperse", "lognormal"});
+  const double radius = t.optional<double>("radius", species_radius, Range::positive());
+  if (kind != "bidisperse") {
+    t.forbid("large_radius", "it is used only with radius_distribution = \"bidisperse\"");
+    t.forbid("large_fraction", "it is used only with radius_distribution = \"bidisperse\"");
+  }
+  if (kind != "lognormal")
+    t.forbid("lognormal_sigma", "it is used only with radius_distribution = \"lognormal\"");
+  RadiusDistribution d;
+  if (kind == "mono") {
+    d = RadiusDistribution::mono(radius);
+  } else if (kind == "bidisperse") {
+    d = RadiusDistribution::bidisperse(radius,
+                                       t.required<double>("large_radius", Range::positive()),
+                                       t.required<double>("large_fraction", Range::closed(0, 1)));
+  } else {
+    d = RadiusDistribution::lognormal(radius,
+                                      t.required<double>("lognormal_sigma", Range::positive()));
+  }
+  located(t.where("radius_distribution"), [&] { d.validate(); });
+  return d;
+}
+
+void fill_random(const TomlTable& t, const BoxSpec& box_spec, System& system) {
+  const auto count = t.required<std::uint64_t>("count", Range::positive());
+  const SpeciesMix mix = read_mix(t, system.species, count);
+  const auto mass_density = t.find<double>("mass_density", Range::positive());
+  InsertionOptions options;
+  options.max_attempts_per_sphere =
+      t.optional<std::uint64_t>("max_attempts", options.max_attempts_per_sphere, Range::positive());
+
+  // One radius distribution per species: the [particles] keys for a single species, the
+  // species radius (mono) for a mixture.
+  std::vector<RadiusDistribution> radii;
+  if (mix.species.size() == 1) {
+    radii.push_back(read_radius_distribution(t, system.species[mix.species[0]].radius));
+  } else {
+    for (const char* key :
+         {"radius_distribution", "radius", "large_radius", "large_fraction", "lognormal_sigma"})
+      t.forbid(key, "with several species each uses its [[species]] radius");
+    for (int s : mix.species) radii.push_back(RadiusDistribution::mono(system.species[s].radius));
+  }
+
+  if (box_spec.box) {
+    t.forbid("packing_fraction",
+             "the [box] lengths fix the packing fraction; give one or the "
+             "other");
+    system.box = *box_spec.box;
+  } else {
+    const auto phi =
+        t.find<double>("packing_fraction", Range::open_closed(0.0, kMaxRandomPackingFraction));
+    if (!phi)
+      t.fail("count", fmt::format("source = \"random\" needs {} (or a [box] with lengths) to "
+                                  "size the box",
+                                  t.key_path("packing_fraction")));
+    double r3 = 0;
+    for (std::size_t k = 0; k < radii.size(); ++k)
+      r3 += static_cast<double>(mix.counts[k]) * radii[k].mean_radius_cubed();
+    r3 /= static_cast<double>(count);
+    system.box = cube(box_length_for_packing_fraction(count, r3, *phi), box_spec);
+  }
+  // Largest spheres first: small ones fill the gaps that large ones would not fit into.
+  std::vector<std::size_t> order(mix.species.size());
+  for (std::size_t k = 0; k < order.size(); ++k) order[k] = k;
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return radii[a].mean_radius_cubed() > radii[b].mean_radius_cubed();
+  });
+  for (const std::size_t k : order) {
+    if (mix.counts[k] == 0) continue;
+    const Species& s = system.species[mix.species[k]];
+    const ParticleMass mass =
+        mass_density ? ParticleMass::from_density(*mass_density) : ParticleMass::fixed(s.mass);
+    located(t.where("source"), [&] {
+      insert_random(system, mix.counts[k], radii[k], mix.species[k], mass, system.seed, options);
+    });
+  }
+}
+
+void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path& input_dir,
+                    System& system) {
+  const std::string file = t.required<std::string>("file");
+  const fs::path path = fs::path(file).is_absolute() ? fs::path(file) : input_dir / file;
+  if (!fs::exists(path))
+    t.fail("file", fmt::format("cannot open particle file '{}'", path.string()),
+           "relative paths are taken from the input file's directory");
+  const auto frame_index = t.optional<std::int64_t>("frame", 0);
+  for (const char* key : {"count", "lattice", "number_density", "packing_fraction", "species",
+                          "composition", "radius_distribution"})
+    t.forbid(key, "source = \"file\" takes the particles from the file");
+
+  ExtxyzReader reader(path.string());
+  // frame >= 0 counts from the start; frame < 0 from the end (-1 = the last frame).
+  const std::size_t keep = frame_index < 0 ? static_cast<std::size_t>(-frame_index) : 1;
+  std::deque<Frame> frames;
+  std::int64_t read = 0;
+  Frame frame;
+  while (reader.next(frame)) {
+    if (frame_index >= 0 && read == frame_index) {
+      frames.push_back(std::move(frame));
+      break;
+    }
+    ++read;
+    if (frame_index < 0) {
+      frames.push_back(frame);
+      if (frames.size() > keep) frames.pop_front();
+    }
+  }
+  if (frames.empty() || (frame_index < 0 && frames.size() < keep))
+    t.fail("frame",
+           fmt::format("{} = {} but '{}' holds only {} frame(s)", t.key_path("frame"), frame_index,
+                       path.string(), read),
+           "frame = 0 is the first frame, frame = -1 the last");
+  Frame chosen = std::move(frames.front());
+  if (box_spec.box) {
+    chosen.box = *box_spec.box;
+  } else if (box_spec.periodic_given) {
+    chosen.box = Box(chosen.box.lo(), chosen.box.hi(), box_spec.periodic);
+  }
+  SpeciesTable species = system.species;
+  const int declared = species.size();
+  System loaded = system_from_frame(chosen, species);
+  if (species.size() != declared)
+    t.fail("file",
+           fmt::format("'{}' holds species '{}', which no [[species]] defines", path.string(),
+                       species[declared].name),
+           fmt::format("the species defined are {}", quoted(species_names(system.species))));
+  system.box = loaded.box;
+  system.particles = std::move(loaded.particles);
+  // A file starts a new run: the clock restarts whatever Step/Time the frame carries.
+  system.step = 0;
+  system.time = 0.0;
+}
+
+/// Fills system.particles and system.box; returns the temperature to draw velocities at, if
+/// any.
+std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
+                                     const fs::path& input_dir, System& system) {
+  const TomlTable t = root.required_table("particles");
+  const std::string source = t.required_choice("source", {"lattice", "random", "file"});
+  if (source != "random")
+    for (const char* key : {"radius_distribution", "radius", "large_radius", "large_fraction",
+                            "lognormal_sigma", "mass_density", "max_attempts"})
+      t.forbid(key, "it is used only with source = \"random\"");
+  if (source != "lattice") t.forbid("lattice", "it is used only with source = \"lattice\"");
+  if (source != "file") {
+    t.forbid("file", "it is used only with source = \"file\"");
+    t.forbid("frame", "it is used only with source = \"file\"");
+  }
+  if (source == "random") t.forbid("number_density", "use packing_fraction or a [box]");
+  if (source == "lattice") fill_lattice(t, box, system);
+  if (source == "random") fill_random(t, box, system);
+  if (source == "file") fill_from_file(t, box, input_dir, system);
+  auto kT = t.find<double>("temperature", Range::non_negative());
+  if (!kT && source != "file") kT = 0.0;
+  if (kT)
+    located(t.where("temperature"), [&] {
+      if (*kT > 0)
+        assign_maxwell_boltzmann(system.particles, *kT, system.seed, system.constrained_dof);
+      else
+        for (auto& v : system.particles.v) v = {};
+    });
+  t.finish();
+  return kT;
+}
+
+// ---------------------------------------------------------------------------------------------
+// [[pair]]
+
+/// Values a user may give at each level of a [[pair]] table; absent ones are nullopt.
+struct PairValues {
+  std::optional<double> epsilon, sigma, n, cutoff;
+};
+
+PairValues read_pair_values(const TomlTable& t, const PairStyle& style, bool with_cutoff) {
+  PairValues v;
+  v.epsilon = t.find<double>("epsilon", Range::positive());
+  v.sigma = t.find<double>("sigma", Range::positive());
+  const std::string style_text = fmt::format("it is not used by style = \"{}\"", style.name);
+  if (style.takes_exponent)
+    v.n = t.find<double>("n", Range::closed(1, 200));
+  else
+    t.forbid("n", style_text);
+  if (!with_cutoff) return v;
+  if (style.takes_cutoff)
+    v.cutoff = t.find<double>("cutoff", Range::positive());
+  else
+    t.forbid("cutoff", fmt::format("style = \"{}\" is always cut at 2^(1/6) sigma", style.name));
+  return v;
+}
+
+std::unique_ptr<Interaction> read_pair(const TomlTable& t, const SpeciesTable& species) {
+  const std::string name = t.required_choice("style", pair_style_names());
+  const PairStyle& style = pair_style(name);
+  const PairValues global = read_pair_values(t, style, true);
+  bool shift = true;
+  if (style.takes_cutoff)
+    shift = t.optional<bool>("shift", true);
+  else
+    t.forbid("shift", fmt::format("style = \"{}\" is always shifted", style.name));
+  const std::string mixing = t.optional_choice("mixing", "geometric", {"geometric", "arithmetic"});
+
+  const int ns = species.size();
+  std::vector<PairValues> per_species(static_cast<std::size_t>(ns), global);
+  std::vector<bool> seen(static_cast<std::size_t>(ns), false);
+  for (const TomlTable& sp : t.tables("species_params")) {
+    const int k = species_index(sp, "species", sp.required<std::string>("species"), species);
+    if (seen[static_cast<std::size_t>(k)])
+      sp.fail("species", fmt::format("species '{}' has two [[pair.species_params]] tables in {}",
+                                     species[k].name, t.path()));
+    seen[static_cast<std::size_t>(k)] = true;
+    const auto eps = sp.find<double>("epsilon", Range::positive());
+    const auto sigma = sp.find<double>("sigma", Range::positive());
+    if (!eps && !sigma)
+      sp.fail("species", fmt::format("{} for '{}' gives neither epsilon nor sigma", sp.path(),
+                                     species[k].name));
+    if (eps) per_species[static_cast<std::size_t>(k)].epsilon = eps;
+    if (sigma) per_species[static_cast<std::size_t>(k)].sigma = sigma;
+    sp.finish();
+  }
+
+  // Mixed values for every pair, then the explicit [[pair.coeff]] on top.
+  auto mix = [&](const std::optional<double>& a, const std::optional<double>& b,
+                 bool arithmetic) -> std::optional<double> {
+    if (!a || !b) return std::nullopt;
+    return arithmetic ? 0.5 * (*a + *b) : std::sqrt(*a * *b);
+  };
+  std::map<std::pair<int, int>, PairValues> pairs;
+  for (int a = 0; a < ns; ++a)
+    for (int b = a; b < ns; ++b) {
+      const PairValues& va = per_species[static_cast<std::size_t>(a)];
+      const PairValues& vb = per_species[static_cast<std::size_t>(b)];
+      PairValues v = global;
+      v.epsilon = mix(va.epsilon, vb.epsilon, false);
+      v.sigma = mix(va.sigma, vb.sigma, mixing == "arithmetic");
+      pairs[{a, b}] = v;
+    }
+  std::map<std::pair<int, int>, std::string> coeff_where;
+  for (const TomlTable& c : t.tables("coeff")) {
+    const auto names = c.required<std::vector<std::string>>("species");
+    if (names.size() != 2)
+      c.fail("species", fmt::format("{} must name two species, e.g. [\"A\", \"B\"]; it has {}",
+                                    c.key_path("species"), names.size()));
+    int a = species_index(c, "species", names[0], species);
+    int b = species_index(c, "species", names[1], species);
+    if (a > b) std::swap(a, b);
+    if (coeff_where.count({a, b}))
+      c.fail("species", fmt::format("species pair ({}, {}) has two [[pair.coeff]] tables in {} "
+                                    "(the other at {})",
+                                    names[0], names[1], t.path(), coeff_where[{a, b}]));
+    coeff_where[{a, b}] = c.where("species");
+    const PairValues given = read_pair_values(c, style, true);
+    PairValues& v = pairs[{a, b}];
+    if (given.epsilon) v.epsilon = given.epsilon;
+    if (given.sigma) v.sigma = given.sigma;
+    if (given.n) v.n = given.n;
+    if (given.cutoff) v.cutoff = given.cutoff;
+    c.finish();
+  }
+
+  PairTable<PairCoefficients> table(ns);
+  for (const auto& [ab, v] : pairs) {
+    const auto [a, b] = ab;
+    auto lacking = [&](const char* what) {
+      t.fail("style",
+             fmt::format("{} (style = \"{}\") has no {} for species pair ({}, {})", t.path(),
+                         style.name, what, species[a].name, species[b].name),
+             fmt::format("give {} in this [[pair]] table, in [[pair.species_params]] for both "
+                         "species, or in a [[pair.coeff]] with species = [\"{}\", \"{}\"]",
+                         what, species[a].name, species[b].name));
+    };
+    if (!v.epsilon) lacking("epsilon");
+    if (!v.sigma) lacking("sigma");
+    if (style.takes_exponent && !v.n) lacking("n");
+    PairCoefficients c;
+    c.epsilon = *v.epsilon;
+    c.sigma = *v.sigma;
+    if (v.n) c.n = *v.n;
+    c.cutoff = v.cutoff.value_or(0.0);
+    c.shift = shift;
+    table.set(a, b, c);
+  }
+  t.finish();
+  return style.make(table);
+}
+
+// ---------------------------------------------------------------------------------------------
+// [integrator], [minimize], [run], [neighbor]
+
+std::unique_ptr<Integrator> read_integrator(const TomlTable& root, System& system) {
+  const TomlTable t = root.required_table("integrator");
+  const std::string style = t.required_choice("style", {"nve", "berendsen"});
+  system.dt = t.required<double>("dt", Range::positive());
+  std::unique_ptr<Integrator> integrator;
+  if (style == "berendsen") {
+    const double kT = t.required<double>("temperature", Range::positive());
+    const double tau = t.required<double>("tau", Range::positive());
+    integrator = std::make_unique<Berendsen>(kT, tau);
+  } else {
+    t.forbid("temperature", "it is used only with style = \"berendsen\"");
+    t.forbid("tau", "it is used only with style = \"berendsen\"");
+    integrator = std::make_unique<VelocityVerlet>();
+  }
+  t.finish();
+  return integrator;
+}
+
+MinimizePlan read_minimize(const TomlTable& root, double dt, double skin) {
+  const TomlTable t = root.table("minimize");
+  MinimizePlan plan;
+  plan.enabled = t.present() && t.optional<bool>("enabled", true);
+  FireOptions& f = plan.fire;
+  f.force_tolerance = t.optional<double>("force_tolerance", 1e-4, Range::positive());
+  f.max_steps = t.optional<std::uint64_t>("max_steps", 10000, Range::positive());
+  f.dt0 = t.optional<double>("dt0", dt, Range::positive());
+  f.dt_max = t.optional<double>("dt_max", 10.0 * f.dt0, Range::positive());
+  // A FIRE step must not carry a particle past the neighbour-list skin between rebuilds.
+  f.max_step_length = t.optional<double>("max_step_length", std::min(0.1, 0.25 * skin),
+                                         Range::open_closed(0.0, 0.5 * skin));
+  t.finish();
+  return plan;
+}
+
+// ---------------------------------------------------------------------------------------------
+// [output], [analysis]
+
+std::string output_path(const fs::path& dir, const std::string& file) {
+  const fs::path p(file);
+  return (p.is_absolute() ? p : dir / p).lexically_normal().string();
+}
+
+struct Outputs {
+  fs::path directory;
+  CheckpointPlan checkpoint;
+  std::uint64_t progress_every = 1;
+};
+
+Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uint64_t steps,
+                    Simulation& sim) {
+  const TomlTable t = root.table("output");
+  Outputs out;
+  const std::string dir = t.optional<std::string>("directory", ".");
+  out.directory =
+      options.output_directory.empty() ? fs::path(dir) : fs::path(options.output_directory);
+  std::error_code ec;
+  fs::create_directories(out.directory, ec);
+  if (ec)
+    t.fail("directory", fmt::format("cannot create output directory '{}': {}",
+                                    out.directory.string(), ec.message()));
+  const bool append = options.resume;
+
+  const TomlTable thermo = t.table("thermo");
+  const auto thermo_every = thermo.optional<std::uint64_t>("every", 100);
+  const std::string thermo_file = thermo.optional<std::string>("file", "thermo.csv");
+  if (thermo_every > 0)
+    sim.add_observer(std::make_unique<ThermoWriter>(output_path(out.directory, thermo_file),
+                                                    thermo_every, append));
+  thermo.finish();
+
+  const TomlTable traj = t.table("trajectory");
+  if (traj.present()) {
+    const std::string format = traj.optional_choice("format", "extxyz", {"extxyz", "lammps"});
+    const std::string file = traj.optional<std::string>(
+        "file", format == "extxyz" ? "trajectory.xyz" : "trajectory.lammpstrj");
+    const auto every = traj.optional<std::uint64_t>("every", 1000);
+    const std::string path = output_path(out.directory, file);
+    if (every > 0) {
+      if (format == "extxyz")
+        sim.add_observer(std::make_unique<ExtxyzWriter>(path, every, append));
+      else
+        sim.add_observer(std::make_unique<LammpsDumpWriter>(path, every, append));
+    }
+    traj.finish();
+  }
+
+  const TomlTable ckpt = t.table("checkpoint");
+  if (ckpt.present()) {
+    out.checkpoint.enabled = true;
+    out.checkpoint.path =
+        output_path(out.directory, ckpt.optional<std::string>("file", "checkpoint.bin"));
+    out.checkpoint.every = ckpt.optional<std::uint64_t>("every", 0);
+    out.checkpoint.write_final = ckpt.optional<bool>("final", true);
+    ckpt.finish();
+  }
+
+  const TomlTable progress = t.table("progress");
+  out.progress_every =
+      progress.optional<std::uint64_t>("every", std::max<std::uint64_t>(1, steps / 100));
+  progress.finish();
+  t.finish();
+  return out;
+}
+
+void read_analysis(const TomlTable& root, const fs::path& out_dir, Simulation& sim) {
+  const TomlTable t = root.table("analysis");
+  const System& system = sim.system();
+
+  const TomlTable rdf = t.table("rdf");
+  if (rdf.present()) {
+    double half_box = HUGE_VAL;
+    for (int d = 0; d < 3; ++d)
+      if (system.box.periodic(d)) half_box = std::min(half_box, 0.5 * system.box.length(d));
+    const auto every = rdf.optional<std::uint64_t>("every", 100, Range::positive());
+    const auto start = rdf.optional<std::uint64_t>("start", 0);
+    const double r_max_default = std::isfinite(half_box) ? half_box : 0.0;
+    const auto r_max = rdf.find<double>("r_max", Range::open_closed(0.0, half_box));
+    if (!r_max && !std::isfinite(half_box))
+      rdf.fail("r_max",
+               fmt::format("{} is required when no axis is periodic", rdf.key_path("r_max")));
+    const int bins = rdf.optional<int>("bins", 200, Range::closed(1, 1e6));
+    const std::string file = rdf.optional<std::string>("file", "rdf.csv");
+    sim.add_observer(std::make_unique<RdfObserver>(output_path(out_dir, file), every, start,
+                                                   r_max.value_or(r_max_default), bins,
+                                                   species_names(system.species)));
+    rdf.finish();
+  }
+
+  const TomlTable msd = t.table("msd");
+  if (msd.present()) {
+    const auto every = msd.optional<std::uint64_t>("every", 100, Range::positive());
+    const std::string file = msd.optional<std::string>("file", "msd.csv");
+    const auto fit_start = msd.find<double>("fit_start", Range::non_negative());
+    const auto fit_end = msd.find<double>("fit_end", Range::positive());
+    std::optional<MsdFitWindow> window;
+    if (fit_start || fit_end) {
+      if (!fit_start)
+        msd.fail("fit_end", fmt::format("{} needs {} too", msd.key_path("fit_end"),
+                                        msd.key_path("fit_start")));
+      if (!fit_end)
+        msd.fail("fit_start", fmt::format("{} needs {} too", msd.key_path("fit_start"),
+                                          msd.key_path("fit_end")));
+      if (!(*fit_end > *fit_start))
+        msd.fail("fit_end", fmt::format("{} = {} is out of range: must be > fit_start = {}",
+                                        msd.key_path("fit_end"), *fit_end, *fit_start));
+      window = MsdFitWindow{*fit_start, *fit_end};
+    }
+    const std::string fit_file =
+        window ? msd.optional<std::string>("fit_file", "msd_fit.csv") : std::string{};
+    if (!window) msd.forbid("fit_file", "it is used only with fit_start and fit_end");
+    sim.add_observer(
+        std::make_unique<MsdObserver>(output_path(out_dir, file), every, window,
+                                      window ? output_path(out_dir, fit_file) : std::string{}));
+    msd.finish();
+  }
+  t.finish();
+}
+
+RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
+  const TomlTable root = doc.root();
+  const fs::path input_dir = fs::path(doc.name()).parent_path();
+  RunConfig config;
+  config.input_path = doc.name();
+  config.resume = options.resume;
+
+  System system;
+  const TomlTable sys = root.table("system");
+  system.seed = sys.optional<std::uint64_t>("seed", 1);
+  sys.finish();
+
+  system.species = read_species(root);
+  const BoxSpec box = read_box(root);
+  const std::optional<double> kT = read_particles(root, box, input_dir, system);
+  config.initial_kT = kT.value_or(0.0);
+  config.assigned_velocities = kT.has_value();
+
+  std::vector<std::unique_ptr<Interaction>> interactions;
+  for (const TomlTable& p : root.tables("pair"))
+    interactions.push_back(read_pair(p, system.species));
+
+  std::unique_ptr<Integrator> integrator = read_integrator(root, system);
+
+  const TomlTable neighbor = root.table("neighbor");
+  const double skin = neighbor.optional<double>("skin", 0.3, Range::positive());
+  const auto sort_every = neighbor.optional<std::uint64_t>("sort_every", 20);
+  neighbor.finish();
+
+  config.minimize = read_minimize(root, system.dt, skin);
+  if (options.resume) config.minimize.enabled = false;
+
+  const TomlTable run = root.required_table("run");
+  config.steps = run.required<std::uint64_t>("steps");
+  config.threads = run.optional<int>("threads", 0, Range::non_negative());
+  run.finish();
+
+  config.simulation = std::make_unique<Simulation>(std::move(system));
+  Simulation& sim = *config.simulation;
+  for (auto& inter : interactions) sim.add_interaction(std::move(inter));
+  sim.set_integrator(std::move(integrator));
+  sim.neighbor_list().set_skin(skin);
+  sim.set_sort_every(sort_every);
+
+  const Outputs out = read_output(root, options, config.steps, sim);
+  config.output_directory = out.directory.string();
+  config.checkpoint = out.checkpoint;
+  config.progress_every = out.progress_every;
+  read_analysis(root, out.directory, sim);
+  // The checkpoint writer goes last: a checkpoint taken at step k then holds every other
+  // observer's step-k sample, and a run resumed from it (which does not observe step k again)
+  // misses nothing.
+  if (config.checkpoint.every > 0)
+    sim.add_observer(
+        std::make_unique<CheckpointWriter>(config.checkpoint.path, config.checkpoint.every));
+
+  doc.finish();
+  return config;
+}
+
+double max_force(const ParticleData& p) {
+  double m2 = 0;
+  for (std::size_t i = 0; i < p.n_local(); ++i) m2 = std::max(m2, norm2(p.f[i]));
+  return std::sqrt(m2);
+}
+
+}  // namespace
+
+RunConfig build_from_toml_file(const std::string& path, const BuildOptions& options) {
+  return build(TomlDocument::from_file(path), options);
+}
+
+RunConfig build_from_toml_string(std::string_view text, std::string name,
+                                 const BuildOptions& options) {
+  return build(TomlDocument::from_string(text, std::move(name)), options);
+}
+
+MinimizeReport minimize_before_run(RunConfig& config) {
+  MinimizeReport report;
+  if (!config.minimize.enabled) return report;
+  Simulation& sim = *config.simulation;
+  // The overlap check of setup() exists to stop runs that would explode; minimising is how
+  // such a start is repaired, so it is switched off for the first setup only.
+  const double kick_fraction = sim.max_kick_fraction();
+  sim.set_max_kick_fraction(HUGE_VAL);
+  sim.setup();
+  sim.set_max_kick_fraction(kick_fraction);
+  report.initial_energy = sim.compute_forces({true, false}).energy;
+  report.initial_max_force = max_force(sim.system().particles);
+  report.fire = minimize_fire(
+      sim.system(),
+      [&](System&) {
+        return sim.compute_forces({true, false}).energy;
+      },
+      config.minimize.fire);
+  System& system = sim.system();
+  if (config.assigned_velocities && config.initial_kT > 0)
+    assign_maxwell_boltzmann(system.particles, config.initial_kT, system.seed,
+                             system.constrained_dof);
+  sim.setup();
+  report.summary = fmt::format(
+      "FIRE: {} steps, energy {:.8g} -> {:.8g}, max force {:.4g} -> {:.4g} ({})", report.fire.steps,
+      report.initial_energy, report.fire.energy, report.initial_max_force, report.fire.max_force,
+      report.fire.converged
+          ? fmt::format("converged below {:.4g}", config.minimize.fire.force_tolerance)
+          : fmt::format("NOT converged below {:.4g} after max_steps = {}",
+                        config.minimize.fire.force_tolerance, config.minimize.fire.max_steps));
+  return report;
+}
+
+}  // namespace mesopart

@@ -1,0 +1,70 @@
+// The inputs printed in docs/input-reference.md and the files in examples/ must build (and the
+// documented ones set up): a key renamed in the code without the docs fails here.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "config_test_util.hpp"
+
+using namespace mesopart;
+using namespace mesopart::config_test;
+namespace fs = std::filesystem;
+
+namespace {
+
+/// The ```toml blocks of a Markdown file that are whole inputs (they have a [run] table).
+std::vector<std::string> complete_toml_blocks(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::string> blocks;
+  std::string line, block;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (!inside && line == "```toml") {
+      inside = true;
+      block.clear();
+    } else if (inside && line == "```") {
+      inside = false;
+      if (block.find("\n[run]\n") != std::string::npos) blocks.push_back(block);
+    } else if (inside) {
+      block += line + "\n";
+    }
+  }
+  return blocks;
+}
+
+}  // namespace
+
+TEST(ConfigDocs, ReferenceExamplesBuildAndSetUp) {
+  const auto blocks =
+      complete_toml_blocks(std::string(MESOPART_SOURCE_DIR) + "/docs/input-reference.md");
+  ASSERT_GE(blocks.size(), 2u);  // the minimal and the complete example
+  for (const std::string& text : blocks) {
+    SCOPED_TRACE(text.substr(0, 200));
+    RunConfig config = build_input(text);
+    const MinimizeReport report = minimize_before_run(config);
+    if (config.minimize.enabled) {
+      EXPECT_GT(report.fire.steps, 0u);
+      EXPECT_TRUE(report.fire.converged) << report.summary;
+    }
+    EXPECT_NO_THROW(config.simulation->setup());
+  }
+}
+
+TEST(ConfigDocs, ExampleFilesBuild) {
+  const fs::path dir = fs::path(MESOPART_SOURCE_DIR) / "examples";
+  if (!fs::is_directory(dir)) GTEST_SKIP() << "no examples/";
+  int built = 0;
+  for (const auto& entry : fs::directory_iterator(dir)) {
+    if (entry.path().extension() != ".toml") continue;
+    SCOPED_TRACE(entry.path().string());
+    BuildOptions options;
+    options.output_directory = scratch_dir();
+    EXPECT_NO_THROW(build_from_toml_file(entry.path().string(), options));
+    ++built;
+  }
+  EXPECT_GT(built, 0);
+}
