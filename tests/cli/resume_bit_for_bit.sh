@@ -44,7 +44,7 @@ bins = 50
 [analysis.msd]
 every = 20
 TOML
-"$bin" run "$work/in.toml" --output-dir "$work/straight" -q
+"$bin" run "$work/in.toml" --output-dir "$work/straight" --threads 2 -q
 "$bin" run "$work/in.toml" --output-dir "$work/split" --steps 200 -q
 cp "$work/split/state.ckpt" "$work/split/state_200.ckpt"
 # the resumed half runs on one thread: results must not depend on the thread count either
