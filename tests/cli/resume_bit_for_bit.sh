@@ -12,7 +12,7 @@ name = "A"
 [particles]
 source = "lattice"
 lattice = "fcc"
-count = 500
+count = 2916
 packing_fraction = 0.35
 temperature = 1.0
 [[pair]]
