@@ -6,4 +6,8 @@ function(mesopart_warnings target)
   target_compile_options(${target} PRIVATE -Wall -Wextra -Werror -Wshadow=local
     -Wno-error=maybe-uninitialized -Wno-error=stringop-overflow -Wno-error=restrict
     -Wno-error=array-bounds)
+  if(NOT MESOPART_OPENMP)
+    # Without OpenMP the `#pragma omp` lines are simply ignored; that is intended.
+    target_compile_options(${target} PRIVATE -Wno-unknown-pragmas)
+  endif()
 endfunction()
