@@ -3,6 +3,7 @@
 set -uo pipefail
 bin="$1"; src="$2"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
+cd "$work"
 fail=0
 expect_error() {  # expect_error NAME PATTERN ARGS...
   local name="$1" pattern="$2"; shift 2
