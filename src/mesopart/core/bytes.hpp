@@ -24,6 +24,7 @@ class ByteWriter {
     requires std::is_trivially_copyable_v<T>
   void put_vector(const std::vector<T>& values) {
     put<std::uint64_t>(values.size());
+    if (values.empty()) return;
     const auto* p = reinterpret_cast<const unsigned char*>(values.data());
     bytes_.insert(bytes_.end(), p, p + sizeof(T) * values.size());
   }
@@ -59,7 +60,7 @@ class ByteReader {
     const auto n = get<std::uint64_t>();
     if (n > (size_ - pos_) / (sizeof(T) > 0 ? sizeof(T) : 1)) fail();
     std::vector<T> values(n);
-    std::memcpy(values.data(), data_ + pos_, sizeof(T) * n);
+    if (n > 0) std::memcpy(values.data(), data_ + pos_, sizeof(T) * n);
     pos_ += sizeof(T) * n;
     return values;
   }

@@ -35,8 +35,18 @@ void CellGrid::build(const std::vector<Vec3>& positions, std::size_t n, const Bo
   const auto n_cells_total = static_cast<std::size_t>(n_cells());
   start_.assign(n_cells_total + 1, 0);
   particle_cell_.resize(n);
+  // Clamp in double before the cast: coords() casts first, which is undefined behaviour for a
+  // stray far beyond a bounded wall ((p - origin) / size past INT_MAX). Same cell otherwise.
+  auto clamped_cell = [this](const Vec3& p) {
+    std::array<int, 3> c{};
+    for (int d = 0; d < 3; ++d) {
+      const double scaled = (p[d] - origin_[d]) * inv_size_[d];
+      c[d] = scaled >= 0.0 ? (scaled < dims_[d] ? static_cast<int>(scaled) : dims_[d] - 1) : 0;
+    }
+    return cell_index(c[0], c[1], c[2]);
+  };
   for (std::size_t i = 0; i < n; ++i) {
-    const int c = cell_of(positions[i]);
+    const int c = clamped_cell(positions[i]);
     particle_cell_[i] = c;
     ++start_[static_cast<std::size_t>(c) + 1];
   }

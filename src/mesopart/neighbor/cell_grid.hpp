@@ -27,8 +27,10 @@ class CellGrid {
   std::array<int, 3> coords(const Vec3& p) const {
     std::array<int, 3> c{};
     for (int d = 0; d < 3; ++d) {
-      int k = static_cast<int>((p[d] - origin_[d]) * inv_size_[d]);
-      c[d] = k < 0 ? 0 : (k >= dims_[d] ? dims_[d] - 1 : k);
+      // Clamp in double before converting: a stray far outside a bounded box (or NaN) must
+      // not overflow the int conversion.
+      const double s = (p[d] - origin_[d]) * inv_size_[d];
+      c[d] = s >= 0.0 ? (s < dims_[d] ? static_cast<int>(s) : dims_[d] - 1) : 0;
     }
     return c;
   }

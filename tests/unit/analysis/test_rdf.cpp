@@ -209,6 +209,46 @@ TEST(Rdf, PairCountsMatchBruteForce) {
   }
 }
 
+// Strays beyond a bounded wall are binned into the edge cells, not dropped: pairs of them, and
+// pairs with particles just inside, are all found. Some sit so far out (1e12 cell widths, and
+// +-1e300) that the cell coordinate does not fit an int; they must pair with nothing and must
+// not index outside the grid (a sanitizer build flags the float-to-int overflow).
+TEST(Rdf, StraysBeyondABoundedWallPairLikeTheBruteForce) {
+  const Box box({0, 0, 0}, {6.0, 6.0, 6.0}, {true, true, false});
+  const double r_max = 1.5;
+  const int bins = 9;
+  const std::size_t n_inside = 300;
+  auto x = uniform_points(box, n_inside, 900);
+  CounterRng rng(7, StreamId::random_insertion, 901);
+  // A cloud just below the wall z = 0 and one far above z = 6, each dense enough to pair.
+  for (int k = 0; k < 40; ++k)
+    x.push_back({6.0 * rng.uniform(), 6.0 * rng.uniform(), -3.0 * rng.uniform()});
+  for (int k = 0; k < 40; ++k)
+    x.push_back({6.0 * rng.uniform(), 6.0 * rng.uniform(), 500.0 + 1.5 * rng.uniform()});
+  x.push_back({1.0, 1.0, 1.0e12});
+  x.push_back({1.0, 1.0, 1.0e12 + 0.5});  // a pair at r = 0.5, far past the int range
+  x.push_back({2.0, 2.0, 1.0e300});
+  x.push_back({2.0, 2.0, -1.0e300});
+  const std::size_t n = x.size();
+  const std::vector<int> s(n, 0);
+  RdfAccumulator rdf(r_max, bins, 1);
+  rdf.add_frame(box, x, s);
+
+  std::vector<std::uint64_t> brute(bins, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const double r = norm(box.min_image(x[j] - x[i]));
+      if (r >= r_max) continue;
+      brute[std::min(static_cast<int>(r / (r_max / bins)), bins - 1)] += 1;
+    }
+  EXPECT_EQ(rdf.pair_counts(0, 0), brute);
+  // The 1e12 pair lands in bin 3 (0.5 / (1.5 / 9) = 3); the brute force must see it too.
+  EXPECT_GE(brute[3], 1u);
+  std::uint64_t total = 0;
+  for (auto c : brute) total += c;
+  EXPECT_GT(total, 100u);  // the clouds outside really do pair
+}
+
 TEST(Rdf, RejectsRMaxBeyondHalfTheShortestPeriodicLength) {
   const Box box({0, 0, 0}, {12.0, 10.0, 3.0}, {true, true, false});
   const std::vector<Vec3> x{{1, 1, 1}, {2, 2, 2}};
