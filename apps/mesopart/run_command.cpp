@@ -9,6 +9,7 @@
 #include "mesopart/core/error.hpp"
 #include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/simulation/config.hpp"
+#include "mesopart/simulation/observers/dpd_temperature_check.hpp"
 #include "mesopart/simulation/observers/writers.hpp"
 #include "progress.hpp"
 #ifdef MESOPART_HAVE_OPENMP
@@ -95,6 +96,10 @@ Command add_run_command(CLI::App& app) {
     const auto t0 = std::chrono::steady_clock::now();
     sim.run(steps, !build.resume);
     progress.finish();
+    for (const auto& observer : sim.observers())
+      if (const auto* check = dynamic_cast<const DpdTemperatureCheck*>(observer.get()))
+        for (const std::string& warning : check->warnings())
+          fmt::print(stderr, "mesopart: warning: {}\n", warning);
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (config.checkpoint.enabled && config.checkpoint.write_final) {
       CheckpointWriter writer(config.checkpoint.path, 0);

@@ -5,6 +5,7 @@
 
 #include "mesopart/core/bytes.hpp"
 #include "mesopart/interactions/interaction.hpp"
+#include "mesopart/neighbor/neighbor_list.hpp"
 #include "mesopart/particles/system.hpp"
 
 namespace mesopart {
@@ -13,6 +14,11 @@ class Integrator {
  public:
   virtual ~Integrator() = default;
   virtual std::string name() const = 0;
+  /// At the start of each step, before initial_integrate: a pass over the listed pairs at
+  /// the current positions (Shardlow's pairwise D + R updates). Ghosts are as the last force
+  /// evaluation left them: their velocities are stale, and a barostat may have moved the
+  /// locals since, so read a ghost's source (and shift) rather than the ghost itself.
+  virtual void pair_sweep(System& /*system*/, const NeighborList& /*list*/) {}
   /// Before forces: half kick with the old forces and drift.
   virtual void initial_integrate(System& system) = 0;
   /// After forces: the second half kick, then any thermostat. `tally` holds this step's

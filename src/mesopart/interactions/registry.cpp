@@ -7,6 +7,8 @@
 #include <cmath>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/interactions/dpd_thermostat.hpp"
+#include "mesopart/interactions/kernels/dpd_conservative.hpp"
 #include "mesopart/interactions/kernels/inverse_power.hpp"
 #include "mesopart/interactions/kernels/lennard_jones.hpp"
 #include "mesopart/interactions/pair_interaction.hpp"
@@ -26,6 +28,10 @@ double lj_cutoff(const PairCoefficients& c) {
 }
 double wca_cutoff(const PairCoefficients& c) {
   return std::pow(2.0, 1.0 / 6.0) * c.sigma;
+}
+// DPD: r_c is the unit of length (Groot & Warren), so 1 whatever the other parameters.
+double dpd_cutoff(const PairCoefficients&) {
+  return 1.0;
 }
 
 /// The Kernel's parameter table, pair by pair, from make_params(coefficients, cut-off).
@@ -61,14 +67,49 @@ std::unique_ptr<Interaction> make_wca(const PairTable<PairCoefficients>& c) {
   });
 }
 
+std::unique_ptr<Interaction> make_dpd_conservative(const PairTable<PairCoefficients>& c) {
+  return build<DpdConservative>(c, true, dpd_cutoff, [](const PairCoefficients& p, double rc) {
+    return DpdConservative::make(p.a, rc);
+  });
+}
+std::unique_ptr<Interaction> make_dpd_thermostat(const PairTable<PairCoefficients>& c) {
+  const int n = c.n_species();
+  PairTable<DpdThermostatParams> table(n);
+  for (int a = 0; a < n; ++a)
+    for (int b = a; b < n; ++b) {
+      const PairCoefficients& p = c(a, b);
+      DpdThermostatParams t;
+      t.gamma = p.gamma;
+      t.kT = p.kT;
+      t.rcut = p.cutoff > 0.0 ? p.cutoff : dpd_cutoff(p);
+      t.exponent = p.weight_exponent;
+      table.set(a, b, t);
+    }
+  return std::make_unique<DpdThermostat>(std::move(table));
+}
+std::unique_ptr<Interaction> make_dpd(const PairTable<PairCoefficients>& c) {
+  std::vector<std::unique_ptr<Interaction>> parts;
+  parts.push_back(make_dpd_conservative(c));
+  parts.push_back(make_dpd_thermostat(c));
+  return std::make_unique<InteractionGroup>("dpd", std::move(parts));
+}
+
 // THE table: the names users type in [[pair]] style = "...". Immutable, so no global state.
 constexpr std::array kPairStyles = {
-    PairStyle{"inverse_power", "U = eps (sigma/r)^n - U(r_c), soft repulsion", true, true,
-              inverse_power_cutoff, make_inverse_power},
+    // name, summary, n, cutoff, shift, epsilon+sigma, a, gamma+kT+exponent, cut-off, make
+    PairStyle{"inverse_power", "U = eps (sigma/r)^n - U(r_c), soft repulsion", true, true, true,
+              true, false, false, inverse_power_cutoff, make_inverse_power},
     PairStyle{"lj", "U = 4 eps [(sigma/r)^12 - (sigma/r)^6] - U(r_c), Lennard-Jones", false, true,
-              lj_cutoff, make_lj},
+              true, true, false, false, lj_cutoff, make_lj},
     PairStyle{"wca", "Lennard-Jones cut at 2^(1/6) sigma and shifted up by eps (repulsive)", false,
-              false, wca_cutoff, make_wca},
+              false, false, true, false, false, wca_cutoff, make_wca},
+    PairStyle{"dpd", "Groot-Warren DPD: F^C = a (1 - r/r_c) plus the dissipative and random forces",
+              false, true, false, false, true, true, dpd_cutoff, make_dpd},
+    PairStyle{"dpd_thermostat",
+              "the DPD dissipative and random forces alone, on top of another pair style", false,
+              true, false, false, false, true, dpd_cutoff, make_dpd_thermostat},
+    PairStyle{"dpd_conservative", "the Groot-Warren soft repulsion F = a (1 - r/r_c) alone", false,
+              true, false, false, true, false, dpd_cutoff, make_dpd_conservative},
 };
 
 }  // namespace
@@ -99,6 +140,52 @@ double resolved_cutoff(const PairStyle& style, const PairCoefficients& c) {
 std::unique_ptr<Interaction> make_pair_interaction(
     std::string_view name, const PairTable<PairCoefficients>& coefficients) {
   return pair_style(name).make(coefficients);
+}
+
+InteractionGroup::InteractionGroup(std::string name,
+                                   std::vector<std::unique_ptr<Interaction>> parts)
+    : name_(std::move(name)), parts_(std::move(parts)) {}
+
+double InteractionGroup::cutoff(int species_i, int species_j) const {
+  double rc = 0.0;
+  for (const auto& part : parts_) rc = std::max(rc, part->cutoff(species_i, species_j));
+  return rc;
+}
+
+double InteractionGroup::radius_factor() const {
+  double factor = 0.0;
+  for (const auto& part : parts_) factor = std::max(factor, part->radius_factor());
+  return factor;
+}
+
+void InteractionGroup::compute(System& system, const NeighborList& list, const ForceFlags& flags,
+                               ForceTally& tally) {
+  for (const auto& part : parts_) part->compute(system, list, flags, tally);
+}
+
+void InteractionGroup::save_state(ByteWriter& w) const {
+  for (const auto& part : parts_) part->save_state(w);
+}
+
+void InteractionGroup::load_state(ByteReader& r) {
+  for (const auto& part : parts_) part->load_state(r);
+}
+
+std::vector<DpdThermostat*> dpd_thermostats(
+    const std::vector<std::unique_ptr<Interaction>>& interactions) {
+  std::vector<DpdThermostat*> found;
+  for (const auto& inter : interactions) {
+    if (auto* t = dynamic_cast<DpdThermostat*>(inter.get())) found.push_back(t);
+    if (const auto* group = dynamic_cast<const InteractionGroup*>(inter.get())) {
+      const std::vector<DpdThermostat*> inner = dpd_thermostats(group->parts());
+      found.insert(found.end(), inner.begin(), inner.end());
+    }
+  }
+  return found;
+}
+
+double dpd_repulsion_from_chi(double a_like, double chi) {
+  return a_like + kGrootWarrenChiFactor * chi;
 }
 
 }  // namespace mesopart

@@ -68,6 +68,8 @@ class NeighborList {
   const CellGrid& grid() const { return grid_; }
   /// Positions of the locals at the last build (the reference of the skin test).
   const std::vector<Vec3>& reference_positions() const { return x_ref_; }
+  /// Box lengths at the last build.
+  const Vec3& reference_box_lengths() const { return box_ref_; }
 
   /// The interaction cut-off (without skin) this list uses for particles i and j.
   double pair_cutoff(const ParticleData& p, std::size_t i, std::size_t j) const;

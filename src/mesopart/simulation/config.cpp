@@ -1,6 +1,7 @@
 #include "mesopart/simulation/config.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +12,12 @@
 #include <optional>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/integrators/barostat.hpp"
 #include "mesopart/integrators/berendsen.hpp"
+#include "mesopart/integrators/groot_warren.hpp"
+#include "mesopart/integrators/shardlow.hpp"
 #include "mesopart/integrators/velocity_verlet.hpp"
+#include "mesopart/interactions/dpd_thermostat.hpp"
 #include "mesopart/interactions/registry.hpp"
 #include "mesopart/io/extxyz.hpp"
 #include "mesopart/io/toml_schema.hpp"
@@ -20,6 +25,7 @@
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/velocities.hpp"
 #include "mesopart/simulation/observers/analysis_observers.hpp"
+#include "mesopart/simulation/observers/dpd_temperature_check.hpp"
 #include "mesopart/simulation/observers/writers.hpp"
 
 namespace mesopart {
@@ -32,6 +38,12 @@ namespace fs = std::filesystem;
 constexpr double kMaxLatticePackingFraction = 0.74;
 /// Random sequential insertion jams near 0.38; 0.5 is refused up front as hopeless.
 constexpr double kMaxRandomPackingFraction = 0.5;
+/// [barostat] compressibility default: the isothermal compressibility of Groot-Warren DPD
+/// water (rho = 3, a = 25, kT = 1: dp/drho = kT kappa^-1 = 16 kT, beta = 1/(rho dp/drho) =
+/// 1/48), so tau is about the real relaxation time of such a fluid.
+constexpr double kDefaultBarostatCompressibility = 1.0 / 48.0;
+/// Steps between the temperature samples of the DPD temperature check.
+constexpr std::uint64_t kDpdTemperatureCheckEvery = 10;
 
 double sphere_volume_factor() {
   return 4.0 / 3.0 * std::numbers::pi;
@@ -426,17 +438,39 @@ std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
 /// Values a user may give at each level of a [[pair]] table; absent ones are nullopt.
 struct PairValues {
   std::optional<double> epsilon, sigma, n, cutoff;
+  std::optional<double> a, gamma;  ///< DPD
 };
 
+/// The keys of `style` that may appear both in [[pair]] and in [[pair.coeff]]; the keys of
+/// other families are refused with the reason.
 PairValues read_pair_values(const TomlTable& t, const PairStyle& style, bool with_cutoff) {
   PairValues v;
-  v.epsilon = t.find<double>("epsilon", Range::positive());
-  v.sigma = t.find<double>("sigma", Range::positive());
   const std::string style_text = fmt::format("it is not used by style = \"{}\"", style.name);
+  if (style.takes_epsilon_sigma) {
+    v.epsilon = t.find<double>("epsilon", Range::positive());
+    v.sigma = t.find<double>("sigma", Range::positive());
+  } else {
+    t.forbid("epsilon", style.takes_repulsion
+                            ? fmt::format("{}; style = \"{}\" sets its strength with a",
+                                          style_text, style.name)
+                            : style_text);
+    t.forbid("sigma", fmt::format("{}; its length scale is the cut-off r_c", style_text));
+  }
   if (style.takes_exponent)
     v.n = t.find<double>("n", Range::closed(1, 200));
   else
-    t.forbid("n", style_text);
+    t.forbid("n", style.takes_thermostat
+                      ? fmt::format("{}; the exponent of the DPD weight w_R is 'exponent'",
+                                    style_text)
+                      : style_text);
+  if (style.takes_repulsion)
+    v.a = t.find<double>("a", Range::non_negative());
+  else
+    t.forbid("a", style_text);
+  if (style.takes_thermostat)
+    v.gamma = t.find<double>("gamma", Range::non_negative());
+  else
+    t.forbid("gamma", style_text);
   if (!with_cutoff) return v;
   if (style.takes_cutoff)
     v.cutoff = t.find<double>("cutoff", Range::positive());
@@ -445,18 +479,26 @@ PairValues read_pair_values(const TomlTable& t, const PairStyle& style, bool wit
   return v;
 }
 
-std::unique_ptr<Interaction> read_pair(const TomlTable& t, const SpeciesTable& species) {
-  const std::string name = t.required_choice("style", pair_style_names());
-  const PairStyle& style = pair_style(name);
-  const PairValues global = read_pair_values(t, style, true);
-  bool shift = true;
-  if (style.takes_cutoff)
-    shift = t.optional<bool>("shift", true);
-  else
-    t.forbid("shift", fmt::format("style = \"{}\" is always shifted", style.name));
-  const std::string mixing = t.optional_choice("mixing", "geometric", {"geometric", "arithmetic"});
-
+/// Per-species epsilon and sigma ([[pair.species_params]]) combined by `mixing`, for every
+/// species pair; for styles without epsilon and sigma, `global` for every pair.
+std::map<std::pair<int, int>, PairValues> mixed_pair_values(const TomlTable& t,
+                                                            const PairStyle& style,
+                                                            const PairValues& global,
+                                                            const SpeciesTable& species) {
   const int ns = species.size();
+  std::map<std::pair<int, int>, PairValues> pairs;
+  if (!style.takes_epsilon_sigma) {
+    const std::string reason =
+        fmt::format("style = \"{}\" has no per-species epsilon or sigma; give a per species "
+                    "pair in [[pair.coeff]]",
+                    style.name);
+    t.forbid("species_params", reason);
+    t.forbid("mixing", reason);
+    for (int a = 0; a < ns; ++a)
+      for (int b = a; b < ns; ++b) pairs[{a, b}] = global;
+    return pairs;
+  }
+  const std::string mixing = t.optional_choice("mixing", "geometric", {"geometric", "arithmetic"});
   std::vector<PairValues> per_species(static_cast<std::size_t>(ns), global);
   std::vector<bool> seen(static_cast<std::size_t>(ns), false);
   for (const TomlTable& sp : t.tables("species_params")) {
@@ -475,13 +517,12 @@ std::unique_ptr<Interaction> read_pair(const TomlTable& t, const SpeciesTable& s
     sp.finish();
   }
 
-  // Mixed values for every pair, then the explicit [[pair.coeff]] on top.
+  // Mixed values for every pair; the explicit [[pair.coeff]] go on top.
   auto mix = [&](const std::optional<double>& a, const std::optional<double>& b,
                  bool arithmetic) -> std::optional<double> {
     if (!a || !b) return std::nullopt;
     return arithmetic ? 0.5 * (*a + *b) : std::sqrt(*a * *b);
   };
-  std::map<std::pair<int, int>, PairValues> pairs;
   for (int a = 0; a < ns; ++a)
     for (int b = a; b < ns; ++b) {
       const PairValues& va = per_species[static_cast<std::size_t>(a)];
@@ -491,7 +532,39 @@ std::unique_ptr<Interaction> read_pair(const TomlTable& t, const SpeciesTable& s
       v.sigma = mix(va.sigma, vb.sigma, mixing == "arithmetic");
       pairs[{a, b}] = v;
     }
+  return pairs;
+}
+
+std::unique_ptr<Interaction> read_pair(const TomlTable& t, const SpeciesTable& species) {
+  const std::string name = t.required_choice("style", pair_style_names());
+  const PairStyle& style = pair_style(name);
+  const PairValues global = read_pair_values(t, style, true);
+  bool shift = true;
+  if (style.takes_shift)
+    shift = t.optional<bool>("shift", true);
+  else
+    t.forbid("shift", style.takes_epsilon_sigma
+                          ? fmt::format("style = \"{}\" is always shifted", style.name)
+                          : fmt::format("style = \"{}\" has no energy jump to shift: U(r_c) = 0",
+                                        style.name));
+  // Thermostat-wide values: one temperature per thermostat, one weight shape.
+  double kT = 1.0, weight_exponent = 1.0;
+  if (style.takes_thermostat) {
+    kT = t.optional<double>("kT", 1.0, Range::non_negative());
+    weight_exponent = t.optional<double>("exponent", 1.0, Range::non_negative());
+  } else {
+    const std::string reason =
+        fmt::format("it is used only by the DPD thermostat styles \"dpd\" and "
+                    "\"dpd_thermostat\", not by style = \"{}\"",
+                    style.name);
+    t.forbid("kT", reason);
+    t.forbid("exponent", reason);
+  }
+
+  const int ns = species.size();
+  std::map<std::pair<int, int>, PairValues> pairs = mixed_pair_values(t, style, global, species);
   std::map<std::pair<int, int>, std::string> coeff_where;
+  std::map<std::pair<int, int>, std::optional<double>> chi;  ///< DPD: given for unlike pairs
   for (const TomlTable& c : t.tables("coeff")) {
     const auto names = c.required<std::vector<std::string>>("species");
     if (names.size() != 2)
@@ -506,59 +579,192 @@ std::unique_ptr<Interaction> read_pair(const TomlTable& t, const SpeciesTable& s
                                     names[0], names[1], t.path(), coeff_where[{a, b}]));
     coeff_where[{a, b}] = c.where("species");
     const PairValues given = read_pair_values(c, style, true);
+    for (const char* key : {"kT", "exponent"})
+      if (style.takes_thermostat)
+        c.forbid(key, fmt::format("one thermostat has one {}: give it in [[pair]] ({})", key,
+                                  t.path()));
+    if (style.takes_repulsion) {
+      const auto x = c.find<double>("chi", Range::any());
+      if (x && given.a)
+        c.fail("chi", fmt::format("{} gives both a and chi: give one (a_ij = a_ii + {} chi)",
+                                  c.path(), kGrootWarrenChiFactor));
+      if (x && a == b)
+        c.fail("chi", fmt::format("{} is for unlike species pairs; ({}, {}) is a like pair",
+                                  c.key_path("chi"), names[0], names[1]),
+               "give a for a like pair");
+      if (x) chi[{a, b}] = x;
+    } else {
+      c.forbid("chi", fmt::format("it is used only by styles \"dpd\" and \"dpd_conservative\", "
+                                  "not by style = \"{}\"",
+                                  style.name));
+    }
     PairValues& v = pairs[{a, b}];
     if (given.epsilon) v.epsilon = given.epsilon;
     if (given.sigma) v.sigma = given.sigma;
     if (given.n) v.n = given.n;
     if (given.cutoff) v.cutoff = given.cutoff;
+    if (given.a) v.a = given.a;
+    if (given.gamma) v.gamma = given.gamma;
     c.finish();
+  }
+
+  auto lacking = [&](int a, int b, const char* what) {
+    t.fail("style",
+           fmt::format("{} (style = \"{}\") has no {} for species pair ({}, {})", t.path(),
+                       style.name, what, species[a].name, species[b].name),
+           style.takes_epsilon_sigma
+               ? fmt::format("give {} in this [[pair]] table, in [[pair.species_params]] for both "
+                             "species, or in a [[pair.coeff]] with species = [\"{}\", \"{}\"]",
+                             what, species[a].name, species[b].name)
+               : fmt::format("give {} in this [[pair]] table or in a [[pair.coeff]] with "
+                             "species = [\"{}\", \"{}\"]",
+                             what, species[a].name, species[b].name));
+  };
+  // Flory-Huggins chi -> a_ij from the like pairs' a (their mean when they differ).
+  for (const auto& [ab, x] : chi) {
+    const auto [a, b] = ab;
+    if (!pairs[{a, a}].a) lacking(a, a, "a (a_ij)");
+    if (!pairs[{b, b}].a) lacking(b, b, "a (a_ij)");
+    const double a_like = 0.5 * (*pairs[{a, a}].a + *pairs[{b, b}].a);
+    const double a_ij = dpd_repulsion_from_chi(a_like, *x);
+    if (a_ij < 0.0)
+      t.fail("coeff",
+             fmt::format("chi = {} for species pair ({}, {}) gives a_ij = {} + {} chi = {:.6g} < 0",
+                         *x, species[a].name, species[b].name, a_like, kGrootWarrenChiFactor,
+                         a_ij),
+             "a negative a attracts without bound; use chi >= -a_ii / 3.27");
+    pairs[{a, b}].a = a_ij;
   }
 
   PairTable<PairCoefficients> table(ns);
   for (const auto& [ab, v] : pairs) {
     const auto [a, b] = ab;
-    auto lacking = [&](const char* what) {
-      t.fail("style",
-             fmt::format("{} (style = \"{}\") has no {} for species pair ({}, {})", t.path(),
-                         style.name, what, species[a].name, species[b].name),
-             fmt::format("give {} in this [[pair]] table, in [[pair.species_params]] for both "
-                         "species, or in a [[pair.coeff]] with species = [\"{}\", \"{}\"]",
-                         what, species[a].name, species[b].name));
-    };
-    if (!v.epsilon) lacking("epsilon");
-    if (!v.sigma) lacking("sigma");
-    if (style.takes_exponent && !v.n) lacking("n");
+    if (style.takes_epsilon_sigma && !v.epsilon) lacking(a, b, "epsilon");
+    if (style.takes_epsilon_sigma && !v.sigma) lacking(a, b, "sigma");
+    if (style.takes_exponent && !v.n) lacking(a, b, "n");
+    if (style.takes_repulsion && !v.a) lacking(a, b, "a (a_ij)");
+    if (style.takes_thermostat && !v.gamma) lacking(a, b, "gamma");
     PairCoefficients c;
-    c.epsilon = *v.epsilon;
-    c.sigma = *v.sigma;
+    if (v.epsilon) c.epsilon = *v.epsilon;
+    if (v.sigma) c.sigma = *v.sigma;
     if (v.n) c.n = *v.n;
     c.cutoff = v.cutoff.value_or(0.0);
     c.shift = shift;
+    c.a = v.a.value_or(0.0);
+    c.gamma = v.gamma.value_or(0.0);
+    c.kT = kT;
+    c.weight_exponent = weight_exponent;
     table.set(a, b, c);
   }
   t.finish();
-  return style.make(table);
+  return located(t.where("style"), [&] { return style.make(table); });
 }
 
 // ---------------------------------------------------------------------------------------------
 // [integrator], [minimize], [run], [neighbor]
 
-std::unique_ptr<Integrator> read_integrator(const TomlTable& root, System& system) {
+/// The DPD thermostats the [[pair]] tables made, with the table each came from (the
+/// integrator choice and the temperature check depend on them).
+struct DpdThermostats {
+  std::vector<DpdThermostat*> thermostats;
+  std::vector<std::string> pair_paths;  ///< "pair[0] (style = \"dpd\")", one per thermostat
+  double kT = 0.0;                      ///< their common temperature
+};
+
+std::unique_ptr<Integrator> read_integrator(const TomlTable& root, System& system,
+                                            const DpdThermostats& dpd) {
   const TomlTable t = root.required_table("integrator");
-  const std::string style = t.required_choice("style", {"nve", "berendsen"});
+  const std::string style =
+      t.required_choice("style", {"nve", "berendsen", "dpd_vv", "shardlow"});
   system.dt = t.required<double>("dt", Range::positive());
   std::unique_ptr<Integrator> integrator;
+  if (style != "berendsen") {
+    t.forbid("temperature", "it is used only with style = \"berendsen\"");
+    t.forbid("tau", "it is used only with style = \"berendsen\"");
+  }
+  if (style != "dpd_vv") t.forbid("lambda", "it is used only with style = \"dpd_vv\"");
   if (style == "berendsen") {
+    if (!dpd.thermostats.empty())
+      t.fail("style",
+             fmt::format("{} = \"berendsen\" rescales velocities, but {} is a DPD thermostat: "
+                         "DPD is the thermostat",
+                         t.key_path("style"), dpd.pair_paths.front()),
+             "use style = \"dpd_vv\" or \"shardlow\": the dissipative and random pair forces "
+             "hold the temperature at kT without breaking momentum conservation");
     const double kT = t.required<double>("temperature", Range::positive());
     const double tau = t.required<double>("tau", Range::positive());
     integrator = std::make_unique<Berendsen>(kT, tau);
+  } else if (style == "dpd_vv") {
+    const double lambda = t.optional<double>("lambda", 0.65, Range::closed(0.0, 1.0));
+    integrator = std::make_unique<GrootWarrenVerlet>(lambda);
+  } else if (style == "shardlow") {
+    if (dpd.thermostats.size() != 1)
+      t.fail("style",
+             dpd.thermostats.empty()
+                 ? fmt::format("{} = \"shardlow\" integrates the DPD dissipative and random "
+                               "forces, but no [[pair]] has them",
+                               t.key_path("style"))
+                 : fmt::format("{} = \"shardlow\" integrates one DPD thermostat, but {} "
+                               "[[pair]] tables have one ({})",
+                               t.key_path("style"), dpd.thermostats.size(),
+                               fmt::join(dpd.pair_paths, ", ")),
+             "give exactly one [[pair]] with style = \"dpd\" or \"dpd_thermostat\"");
+    integrator = std::make_unique<ShardlowS1>(*dpd.thermostats.front());
   } else {
-    t.forbid("temperature", "it is used only with style = \"berendsen\"");
-    t.forbid("tau", "it is used only with style = \"berendsen\"");
     integrator = std::make_unique<VelocityVerlet>();
   }
   t.finish();
   return integrator;
+}
+
+/// [barostat]: wraps `inner` in a Berendsen-type barostat that scales the box and the
+/// positions (never the velocities); returns `inner` itself when the table is absent.
+std::unique_ptr<Integrator> read_barostat(const TomlTable& root, const System& system,
+                                          std::unique_ptr<Integrator> inner) {
+  const TomlTable t = root.table("barostat");
+  if (!t.present()) return inner;
+  BarostatParams params;
+  params.target_pressure = t.required<double>("pressure");
+  params.tau = t.required<double>("tau", Range::positive());
+  params.compressibility =
+      t.optional<double>("compressibility", kDefaultBarostatCompressibility, Range::positive());
+  const std::string coupling =
+      t.optional_choice("coupling", "isotropic", {"isotropic", "anisotropic"});
+  params.coupling = coupling == "isotropic" ? BarostatParams::isotropic
+                                            : BarostatParams::anisotropic;
+  const std::array<bool, 3> periodic{system.box.periodic(0), system.box.periodic(1),
+                                     system.box.periodic(2)};
+  params.axes = t.optional<std::array<bool, 3>>("axes", periodic);
+  bool any = false;
+  for (int d = 0; d < 3; ++d) {
+    if (params.axes[d] && !periodic[d])
+      t.fail("axes",
+             fmt::format("{} scales axis {}, which is not periodic", t.key_path("axes"), "xyz"[d]),
+             "a barostat moves periodic boundaries only; set that axis to false");
+    if (!params.axes[d] && params.coupling == BarostatParams::isotropic) {
+      if (!t.has("axes"))
+        t.fail("coupling",
+               fmt::format("{} = \"isotropic\" scales all three axes, but axis {} is not "
+                           "periodic",
+                           t.key_path("coupling"), "xyz"[d]),
+               "use coupling = \"anisotropic\": it couples the periodic axes only");
+      t.fail("axes",
+             fmt::format("{} = \"isotropic\" scales all three axes, but {} leaves {} out",
+                         t.key_path("coupling"), t.key_path("axes"), "xyz"[d]),
+             "use coupling = \"anisotropic\" to couple some axes only");
+    }
+    any = any || params.axes[d];
+  }
+  if (!any)
+    t.fail("axes", fmt::format("{} couples no axis", t.key_path("axes")),
+           "set at least one periodic axis to true");
+  if (!(system.dt < params.tau))
+    t.fail("tau",
+           fmt::format("{} = {} is out of range: must be > dt = {}", t.key_path("tau"), params.tau,
+                       system.dt),
+           "take tau of hundreds of steps, e.g. 1000 dt");
+  t.finish();
+  return std::make_unique<BerendsenBarostat>(std::move(inner), params);
 }
 
 MinimizePlan read_minimize(const TomlTable& root, double dt, double skin) {
@@ -720,10 +926,26 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
   config.assigned_velocities = kT.has_value();
 
   std::vector<std::unique_ptr<Interaction>> interactions;
-  for (const TomlTable& p : root.tables("pair"))
+  DpdThermostats dpd;
+  for (const TomlTable& p : root.tables("pair")) {
     interactions.push_back(read_pair(p, system.species));
+    const std::vector<DpdThermostat*> all = dpd_thermostats(interactions);
+    for (std::size_t k = dpd.thermostats.size(); k < all.size(); ++k) {
+      DpdThermostat* thermostat = all[k];
+      const double pair_kT = thermostat->params()(0, 0).kT;
+      if (!dpd.thermostats.empty() && pair_kT != dpd.kT)
+        p.fail(p.has("kT") ? "kT" : "style",
+               fmt::format("{}.kT = {} differs from kT = {} of {}: one system has one temperature",
+                           p.path(), pair_kT, dpd.kT, dpd.pair_paths.front()));
+      dpd.thermostats.push_back(thermostat);
+      dpd.pair_paths.push_back(
+          fmt::format("{} (style = \"{}\")", p.path(), interactions.back()->name()));
+      dpd.kT = pair_kT;
+    }
+  }
 
-  std::unique_ptr<Integrator> integrator = read_integrator(root, system);
+  std::unique_ptr<Integrator> integrator =
+      read_barostat(root, system, read_integrator(root, system, dpd));
 
   const TomlTable neighbor = root.table("neighbor");
   const double skin = neighbor.optional<double>("skin", 0.3, Range::positive());
@@ -750,6 +972,9 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
   config.checkpoint = out.checkpoint;
   config.progress_every = out.progress_every;
   read_analysis(root, out.directory, sim);
+  // DPD holds T only on average and only for a small enough dt: the run ends with a check.
+  if (!dpd.thermostats.empty() && dpd.kT > 0.0)
+    sim.add_observer(std::make_unique<DpdTemperatureCheck>(dpd.kT, kDpdTemperatureCheckEvery));
   // The checkpoint writer goes last: a checkpoint taken at step k then holds every other
   // observer's step-k sample, and a run resumed from it (which does not observe step k again)
   // misses nothing.

@@ -97,16 +97,24 @@ void Simulation::setup() {
     std::vector<Vec3> current(p.x.begin(), p.x.end());
     std::copy(list_.reference_positions().begin(), list_.reference_positions().end(),
               p.x.begin());
-    comm_.build(p, system_.box, list_.ghost_width(p));
-    list_.build(p, system_.box);
+    // The box as it was at that build (a barostat rescales it about its centre since).
+    Box build_box = system_.box;
+    build_box.set_lengths(list_.reference_box_lengths());
+    comm_.build(p, build_box, list_.ghost_width(p));
+    list_.build(p, build_box);
     list_.set_builds(builds);
     std::copy(current.begin(), current.end(), p.x.begin());
     comm_.update_ghosts(p, system_.box);
   } else {
     rebuild();
   }
-  resumed_ = false;
   ready_ = true;
+  if (resumed_) {
+    // Keep the forces saved in the checkpoint: velocity-dependent forces (DPD) were evaluated
+    // with the integrator's predicted velocities, which a fresh evaluation could not repeat.
+    resumed_ = false;
+    return;
+  }
   compute_forces(flags_for_step(system_.step));
   check_kicks();
 }
@@ -125,7 +133,8 @@ void Simulation::rebuild() {
 void Simulation::check_displacements() const {
   const ParticleData& p = system_.particles;
   const auto& ref = list_.reference_positions();
-  const double skin = list_.skin();
+  const double rc = list_.max_cutoff(p);
+  const double max_jump = 0.5 * list_.skin() + 0.5 * rc;
   for (std::size_t i = 0; i < p.n_local(); ++i) {
     const double d2 = norm2(p.x[i] - ref[i]);
     if (!std::isfinite(d2) || !std::isfinite(norm2(p.v[i])))
@@ -135,13 +144,16 @@ void Simulation::check_displacements() const {
                   fmt::format("step {}", system_.step),
                   "the time step is too large or particles overlapped; reduce dt or minimise "
                   "the starting configuration");
-    if (d2 > skin * skin)
-      throw Error(fmt::format("particle tag {} moved {:.4g} since the last neighbour-list build "
-                              "at step {} — more than the skin {} — so interactions may have "
-                              "been missed",
-                              p.tag[i], std::sqrt(d2), system_.step, skin),
+    // The list is checked every step, so at the previous step every particle was within
+    // skin/2 of its reference and no pair was missed; the list is rebuilt now. A particle
+    // that nevertheless got farther than skin/2 + r_c/2 jumped more than half an interaction
+    // range in ONE step: the time step is far too large and the dynamics is meaningless.
+    if (rc > 0.0 && d2 > max_jump * max_jump)
+      throw Error(fmt::format("particle tag {} moved {:.4g} since the last neighbour-list build, "
+                              "more than half the interaction range ({:.4g}) in one step",
+                              p.tag[i], std::sqrt(d2), 0.5 * rc),
                   fmt::format("step {}", system_.step),
-                  "reduce dt, or increase neighbor.skin");
+                  "the time step is far too large for these forces: reduce dt");
     for (int d = 0; d < 3; ++d)
       if (!system_.box.periodic(d) &&
           (p.x[i][d] < system_.box.lo()[d] || p.x[i][d] >= system_.box.hi()[d]))
@@ -225,11 +237,14 @@ void Simulation::run(std::uint64_t steps, bool observe_start) {
     const auto start = clock::now();
     const double n = static_cast<double>(system_.particles.n_local());
     for (std::uint64_t k = 1; k <= steps; ++k) {
+      integrator_->pair_sweep(system_, list_);
       integrator_->initial_integrate(system_);
-      const ForceTally tally = compute_forces(flags_for_step(system_.step + 1));
-      integrator_->final_integrate(system_, tally);
+      // The clock moves before the force evaluation: forces of step s are evaluated with
+      // system.step == s, so step-keyed random forces (DPD) never repeat a step's numbers.
       ++system_.step;
       system_.time += system_.dt;
+      const ForceTally tally = compute_forces(flags_for_step(system_.step));
+      integrator_->final_integrate(system_, tally);
       const double elapsed = std::chrono::duration<double>(clock::now() - start).count();
       rate_ = elapsed > 0 ? n * static_cast<double>(k) / elapsed : 0.0;
       for (const auto& o : observers_)

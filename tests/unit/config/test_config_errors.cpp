@@ -168,7 +168,7 @@ TEST(ConfigErrors, BadChoiceListsTheChoices) {
   EXPECT_EQ(e.where(), at_line(text, "leapfrog", "integrator.style"));
   EXPECT_EQ(e.message(),
             "integrator.style = \"leapfrog\" is not a valid choice: must be one of "
-            "\"nve\", \"berendsen\"");
+            "\"nve\", \"berendsen\", \"dpd_vv\", \"shardlow\"");
 }
 
 TEST(ConfigErrors, BadPairStyleListsTheRegisteredStyles) {
@@ -177,7 +177,8 @@ TEST(ConfigErrors, BadPairStyleListsTheRegisteredStyles) {
   EXPECT_EQ(e.where(), at_line(text, "morse", "pair[0].style"));
   EXPECT_EQ(e.message(),
             "pair[0].style = \"morse\" is not a valid choice: must be one of "
-            "\"inverse_power\", \"lj\", \"wca\"");
+            "\"inverse_power\", \"lj\", \"wca\", \"dpd\", \"dpd_thermostat\", "
+            "\"dpd_conservative\"");
 }
 
 TEST(ConfigErrors, SyntaxErrorGivesLineAndColumn) {
