@@ -1,6 +1,7 @@
 // Helpers shared by the validation tests: building a soft-sphere fluid or an ideal gas as a
 // Simulation through the public C++ API (the pattern of tests/unit/simulation), and block
 // averages, which give honest standard errors for the correlated time series of an MD run.
+// DPD: a Groot-Warren fluid (conservative + thermostat pair terms) and a recorder of T and p.
 #pragma once
 #include <algorithm>
 #include <array>
@@ -11,12 +12,21 @@
 #include <span>
 #include <utility>
 
+#include <string>
+#include <vector>
+
+#include "mesopart/integrators/barostat.hpp"
+#include "mesopart/integrators/groot_warren.hpp"
+#include "mesopart/integrators/shardlow.hpp"
 #include "mesopart/integrators/velocity_verlet.hpp"
+#include "mesopart/interactions/dpd_thermostat.hpp"
+#include "mesopart/interactions/kernels/dpd_conservative.hpp"
 #include "mesopart/interactions/kernels/inverse_power.hpp"
 #include "mesopart/interactions/pair_interaction.hpp"
 #include "mesopart/particles/insertion.hpp"
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/velocities.hpp"
+#include "mesopart/simulation/observer.hpp"
 #include "mesopart/simulation/simulation.hpp"
 
 namespace mesopart::validation {
@@ -70,6 +80,88 @@ inline std::unique_ptr<Simulation> make_sim(System s, double dt, double n, doubl
   sim->set_integrator(std::make_unique<VelocityVerlet>());
   sim->neighbor_list().set_skin(skin);
   return sim;
+}
+
+/// One-species Groot-Warren DPD fluid: F^C = a (1 - r/r_c), and the DPD thermostat (gamma, kT,
+/// w_R = 1 - r/r_c) as a separate Interaction, which is returned so Shardlow can take it over.
+/// The caller sets the integrator. r_c = 1.
+struct DpdFluid {
+  std::unique_ptr<Simulation> sim;
+  DpdThermostat* thermostat = nullptr;
+};
+
+inline DpdFluid make_dpd_sim(System s, double dt, double a, double gamma, double kT,
+                             double skin = 0.5) {
+  s.dt = dt;
+  DpdFluid out;
+  out.sim = std::make_unique<Simulation>(std::move(s));
+  out.sim->add_interaction(std::make_unique<PairInteraction<DpdConservative>>(
+      PairTable<DpdConservative::Params>(1, DpdConservative::make(a, 1.0))));
+  auto thermostat = std::make_unique<DpdThermostat>(
+      PairTable<DpdThermostatParams>(1, DpdThermostatParams{gamma, kT, 1.0, 1.0}));
+  out.thermostat = thermostat.get();
+  out.sim->add_interaction(std::move(thermostat));
+  out.sim->neighbor_list().set_skin(skin);
+  return out;
+}
+
+/// Records the kinetic temperature, the pressure (kinetic + virial of every Interaction, so for
+/// DPD the conservative, dissipative and random virial) and the number density on its
+/// schedule, from the step's own force evaluation.
+class ThermoRecorder final : public Observer {
+ public:
+  explicit ThermoRecorder(std::uint64_t every) : Observer(every) {}
+  std::string name() const override { return "thermo_recorder"; }
+  bool needs_virial() const override { return true; }
+  void observe(const Simulation& sim) override {
+    const ThermoSample t = sim.thermo();
+    temperature.push_back(t.temperature);
+    pressure.push_back(t.pressure);
+    density.push_back(t.number_density);
+  }
+  std::vector<double> temperature, pressure, density;
+};
+
+/// Adds a ThermoRecorder to `sim` and returns a reference to it (the Simulation owns it).
+inline const ThermoRecorder& record_thermo(Simulation& sim, std::uint64_t every) {
+  auto recorder = std::make_unique<ThermoRecorder>(every);
+  const ThermoRecorder& ref = *recorder;
+  sim.add_observer(std::move(recorder));
+  return ref;
+}
+
+/// How a DPD run integrates: Groot-Warren velocity Verlet with lambda, or Shardlow's S1
+/// splitting; optionally inside a Berendsen barostat.
+struct DpdRunSpec {
+  enum Scheme { groot_warren, shardlow } scheme = groot_warren;
+  double lambda = 0.65;
+  double dt = 0.04;
+  double a = 25.0, gamma = 4.5, kT = 1.0;
+  double skin = 0.5;
+  double equilibrate_time = 5.0;  ///< untimed, unrecorded
+  double sample_time = 50.0;      ///< recorded every step
+  const BarostatParams* barostat = nullptr;
+};
+
+/// Series of T, p and rho of every step of the sampling stretch of a DPD run of `s`.
+struct DpdSeries {
+  std::vector<double> temperature, pressure, density;
+};
+
+inline DpdSeries run_dpd(System s, const DpdRunSpec& spec) {
+  DpdFluid f = make_dpd_sim(std::move(s), spec.dt, spec.a, spec.gamma, spec.kT, spec.skin);
+  std::unique_ptr<Integrator> integrator;
+  if (spec.scheme == DpdRunSpec::shardlow)
+    integrator = std::make_unique<ShardlowS1>(*f.thermostat);
+  else
+    integrator = std::make_unique<GrootWarrenVerlet>(spec.lambda);
+  if (spec.barostat)
+    integrator = std::make_unique<BerendsenBarostat>(std::move(integrator), *spec.barostat);
+  f.sim->set_integrator(std::move(integrator));
+  f.sim->run(static_cast<std::uint64_t>(std::lround(spec.equilibrate_time / spec.dt)));
+  const ThermoRecorder& recorder = record_thermo(*f.sim, 1);
+  f.sim->run(static_cast<std::uint64_t>(std::lround(spec.sample_time / spec.dt)), false);
+  return {recorder.temperature, recorder.pressure, recorder.density};
 }
 
 /// Mean of a time series and its standard error from `n_blocks` contiguous block means
