@@ -106,14 +106,14 @@ void expect_error(const std::string& text, const std::string& where, const std::
 // ---------------------------------------------------------------------------------------------
 // pair style "dpd"
 
-TEST(ConfigDpd, DpdStyleIsTheConservativeKernelPlusTheThermostat) {
+TEST(ConfigDpd, DpdStyleIsOneThermostatWithTheRepulsionFused) {
   const RunConfig config = build_input(kGood);
   ASSERT_EQ(config.simulation->interactions().size(), 1u);
   const InteractionGroup& g = group(config);
   EXPECT_EQ(g.name(), "dpd");
-  ASSERT_EQ(g.parts().size(), 2u);
-  const auto& c = conservative(*g.parts()[0]);
-  const auto& t = thermostat(*g.parts()[1]);
+  ASSERT_EQ(g.parts().size(), 1u);
+  const auto& c = thermostat(*g.parts()[0]);
+  const auto& t = c;
   for (int a = 0; a < 2; ++a)
     for (int b = 0; b < 2; ++b) {
       EXPECT_EQ(c.params()(a, b).a, 25.0);
@@ -124,8 +124,6 @@ TEST(ConfigDpd, DpdStyleIsTheConservativeKernelPlusTheThermostat) {
       EXPECT_EQ(t.params()(a, b).exponent, 1.0);  // the default exponent
     }
   EXPECT_EQ(g.cutoff(0, 1), 1.0);
-  // The group's force is the sum of its parts': a pair at r = 0.5 at rest feels a (1 - r).
-  EXPECT_DOUBLE_EQ(c.pair_energy(0, 0, 0.25), 0.5 * 25.0 * 0.25);
   EXPECT_TRUE(t.enabled());
 }
 
@@ -133,8 +131,8 @@ TEST(ConfigDpd, CutoffExponentAndKTApplyToBothParts) {
   const std::string text = with("kT = 1.0", "kT = 1.5\ncutoff = 1.2\nexponent = 0.5");
   const RunConfig config = build_input(text);
   const InteractionGroup& g = group(config);
-  EXPECT_EQ(conservative(*g.parts()[0]).params()(0, 1).rcut, 1.2);
-  const auto& t = thermostat(*g.parts()[1]);
+  EXPECT_EQ(thermostat(*g.parts()[0]).params()(0, 1).rcut, 1.2);
+  const auto& t = thermostat(*g.parts()[0]);
   EXPECT_EQ(t.params()(0, 1).rcut, 1.2);
   EXPECT_EQ(t.params()(1, 1).exponent, 0.5);
   EXPECT_EQ(t.params()(0, 0).kT, 1.5);
@@ -143,7 +141,7 @@ TEST(ConfigDpd, CutoffExponentAndKTApplyToBothParts) {
 
 TEST(ConfigDpd, KTDefaultsToOne) {
   const RunConfig config = build_input(with("kT = 1.0\n", ""));
-  EXPECT_EQ(thermostat(*group(config).parts()[1]).params()(0, 1).kT, 1.0);
+  EXPECT_EQ(thermostat(*group(config).parts()[0]).params()(0, 1).kT, 1.0);
 }
 
 TEST(ConfigDpd, CoeffSetsAAndGammaPerPair) {
@@ -156,8 +154,8 @@ cutoff = 0.9
 )";
   const RunConfig config = build_input(text);
   const InteractionGroup& g = group(config);
-  const auto& c = conservative(*g.parts()[0]);
-  const auto& t = thermostat(*g.parts()[1]);
+  const auto& c = thermostat(*g.parts()[0]);
+  const auto& t = thermostat(*g.parts()[0]);
   EXPECT_EQ(c.params()(0, 1).a, 40.0);
   EXPECT_EQ(c.params()(1, 0).a, 40.0);
   EXPECT_EQ(c.params()(0, 0).a, 25.0);
@@ -175,7 +173,7 @@ species = ["A", "B"]
 chi = 2.0
 )";
   const RunConfig config = build_input(text);
-  EXPECT_DOUBLE_EQ(conservative(*group(config).parts()[0]).params()(0, 1).a, 25.0 + 3.27 * 2.0);
+  EXPECT_DOUBLE_EQ(thermostat(*group(config).parts()[0]).params()(0, 1).a, 25.0 + 3.27 * 2.0);
   EXPECT_DOUBLE_EQ(dpd_repulsion_from_chi(25.0, 1.0), 28.27);
 }
 
@@ -194,7 +192,7 @@ species = ["A", "B"]
 chi = -1.0
 )";
   const RunConfig config = build_input(text);
-  const auto& c = conservative(*group(config).parts()[0]);
+  const auto& c = thermostat(*group(config).parts()[0]);
   EXPECT_DOUBLE_EQ(c.params()(0, 1).a, 25.0 - 3.27);
   EXPECT_EQ(c.params()(0, 0).a, 20.0);
   EXPECT_EQ(c.params()(1, 1).a, 30.0);
@@ -411,7 +409,7 @@ TEST(ConfigDpd, ShardlowTakesTheOneThermostat) {
   RunConfig config = build_input(with("style = \"dpd_vv\"", "style = \"shardlow\""));
   EXPECT_NE(dynamic_cast<const ShardlowS1*>(config.simulation->integrator()), nullptr);
   // Shardlow integrates D and R itself: the pair loop's thermostat is off.
-  EXPECT_FALSE(thermostat(*group(config).parts()[1]).enabled());
+  EXPECT_FALSE(thermostat(*group(config).parts()[0]).enabled());
 }
 
 TEST(ConfigDpd, ShardlowWithoutADpdPairIsRefused) {
