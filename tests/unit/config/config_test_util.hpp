@@ -42,6 +42,20 @@ inline int line_of(const std::string& text, const std::string& piece) {
   return line;
 }
 
+/// `text` with the first `from` replaced by `to` (`from` must occur).
+inline std::string replace_first(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at == std::string::npos) return text;
+  return text.replace(at, from.size(), to);
+}
+
+/// The `where` an error about `key` on the line holding `piece` of in.toml must carry.
+inline std::string at_line(const std::string& text, const std::string& piece,
+                           const std::string& key) {
+  return "in.toml:" + std::to_string(line_of(text, piece)) + ":" + key;
+}
+
 /// Builds `text` (named in.toml) with outputs in a scratch directory.
 inline RunConfig build_input(const std::string& text, BuildOptions options = {}) {
   if (options.output_directory.empty()) options.output_directory = scratch_dir();

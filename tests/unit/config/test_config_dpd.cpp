@@ -60,13 +60,7 @@ steps = 10
 
 /// `text` with the first `from` replaced by `to`.
 std::string with(const std::string& from, const std::string& to, std::string text = kGood) {
-  const auto at = text.find(from);
-  EXPECT_NE(at, std::string::npos) << from;
-  return text.replace(at, from.size(), to);
-}
-
-std::string at_line(const std::string& text, const std::string& piece, const std::string& key) {
-  return "in.toml:" + std::to_string(line_of(text, piece)) + ":" + key;
+  return replace_first(std::move(text), from, to);
 }
 
 const InteractionGroup& group(const RunConfig& config, std::size_t k = 0) {

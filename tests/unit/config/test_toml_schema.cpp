@@ -5,22 +5,14 @@
 #include <string>
 
 #include "mesopart/core/error.hpp"
+#include "config_test_util.hpp"
 #include "mesopart/io/toml_schema.hpp"
 
 using namespace mesopart;
 
 namespace {
 
-/// Runs f, which must throw Error; returns it.
-Error caught(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e;
-  }
-  ADD_FAILURE() << "no Error thrown";
-  return Error("none");
-}
+using config_test::caught;
 
 }  // namespace
 
