@@ -205,3 +205,51 @@ BENCHMARK_CAPTURE(BM_DpdAllTerms, fused, true)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
+
+namespace {
+
+// Ghosts + half-list build at the DPD water state with the benchmark skin 0.5 (r_c + skin =
+// 1.5, ~21 list entries per particle): with beads at |v| ~ 4-5 and dt = 0.04 the list is
+// rebuilt every ~2 steps, so this build, not the pair loop, dominates a DPD run.
+void BM_DpdListBuild(benchmark::State& state) {
+  System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
+  NeighborList list(0.5, NeighborStorage::half);
+  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
+  const SerialComm comm;
+  for (auto _ : state) {
+    system.particles.clear_ghosts();
+    comm.build(system.particles, system.box, list.ghost_width(system.particles));
+    list.build(system.particles, system.box);
+    benchmark::DoNotOptimize(list.flat().data());
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, system, list);
+}
+BENCHMARK(BM_DpdListBuild)->Arg(24'000)->Arg(192'000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+
+namespace {
+
+// The list build alone (ghosts built once), for grid cells of range / m (m = range(1)).
+void BM_DpdListOnly(benchmark::State& state) {
+  System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
+  NeighborList list(0.5, NeighborStorage::half);
+  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
+  list.set_cell_subdivision(static_cast<int>(state.range(1)));
+  system.particles.clear_ghosts();
+  SerialComm().build(system.particles, system.box, list.ghost_width(system.particles));
+  for (auto _ : state) {
+    list.build(system.particles, system.box);
+    benchmark::DoNotOptimize(list.flat().data());
+    benchmark::ClobberMemory();
+  }
+  set_counters(state, system, list);
+}
+BENCHMARK(BM_DpdListOnly)
+    ->Args({24'000, 1})
+    ->Args({24'000, 2})
+    ->Args({24'000, 3})
+    ->Unit(benchmark::kMillisecond);
+
+}  // namespace

@@ -4,9 +4,11 @@
 // r_i + r_j for polydisperse grains. Rows exist for locals only; j runs over locals and ghosts
 // with plain distances (ghosts are periodic images, so no minimum image in the hot loop).
 //  - full storage: every neighbour of i is in row i (deterministic thread-parallel sums).
-//  - half storage: each physical pair once — locals i < j, and a local-ghost pair only on the
-//    side whose ghost shift is lexicographically positive; forces on ghosts are then folded
-//    back by the Comm.
+//  - half storage: each physical pair once, in the row of the particle whose grid cell comes
+//    first (inside one cell: first in cell order), so only the forward half of the cell
+//    stencil is scanned; forces on ghosts are then folded back by the Comm. Ghosts are binned
+//    exactly whole boxes of cells from their sources, which makes the rule exact for
+//    local-ghost pairs too (see build()).
 // The list is rebuilt when some particle has moved more than skin/2 since the last build
 // (box-length changes count towards the displacement).
 #pragma once
@@ -35,6 +37,14 @@ class NeighborList {
   void set_skin(double skin) { skin_ = skin; }
   NeighborStorage storage() const { return storage_; }
   void set_storage(NeighborStorage s) { storage_ = s; }
+
+  /// Cells of the build's grid are (list range) / m wide, scanned with a stencil of the
+  /// cells within range. m = 1 (the default) scans 13.5 range^3 per particle in a half list,
+  /// m = 2 only 7.8 but in 25 short runs of cells instead of 9 long ones; at the densities
+  /// benchmarked (DPD water, the soft-sphere fluid) m = 1 builds 15-30% faster
+  /// (bench_dpd BM_DpdListOnly). Any m >= 1 gives the same pairs.
+  void set_cell_subdivision(int m) { cell_subdivision_ = std::max(1, m); }
+  int cell_subdivision() const { return cell_subdivision_; }
 
   /// Interaction cut-off per species pair (without the skin).
   void set_species_cutoffs(const PairTable<double>& cutoffs) { species_cutoff_ = cutoffs; }
@@ -76,7 +86,7 @@ class NeighborList {
 
   /// Rows grouped by the z layer of cells they sit in: layer L holds rows
   /// layer_rows()[layer_start()[L] .. layer_start()[L+1]). A row only touches particles in
-  /// layers L-1..L+1 (cells are at least cut-off + skin wide), so layers L, L+3, L+6, ... can
+  /// layers L-1..L+1 (layers are at least cut-off + skin thick), so layers L, L+3, L+6, ... can
   /// run on different threads at once; with a fixed layer order every force is summed in the
   /// same order for any thread count (see for_each_row_in_phases).
   const std::vector<std::uint32_t>& layer_start() const { return layer_start_; }
@@ -92,6 +102,7 @@ class NeighborList {
   NeighborStorage storage_ = NeighborStorage::half;
   PairTable<double> species_cutoff_;
   double radius_factor_ = 0.0;
+  int cell_subdivision_ = 1;
   std::function<bool(std::size_t, std::size_t)> exclude_;
 
   CellGrid grid_;

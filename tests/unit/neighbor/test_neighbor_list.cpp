@@ -81,6 +81,55 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{{true, true, false}, NeighborStorage::half, false},
                       Case{{true, true, true}, NeighborStorage::full, true}));
 
+// The half rule decides a local-ghost pair by the cell offset, which is exact only because
+// ghosts are binned whole boxes of cells from their sources: box lengths that are no
+// multiple of the cell edge, several cell subdivisions and mixed axes must all list every
+// pair exactly once (and the full list twice).
+struct SubdivisionCase {
+  int subdivision;
+  NeighborStorage storage;
+  std::array<bool, 3> periodic;
+};
+
+class NeighborListSubdivision : public ::testing::TestWithParam<SubdivisionCase> {};
+
+TEST_P(NeighborListSubdivision, EveryPairOnceWhateverTheGrid) {
+  const SubdivisionCase c = GetParam();
+  const Box box({0.3, -2.0, 1.0}, {7.67, 4.91, 9.53}, c.periodic);
+  ParticleData p = random_particles(box, 1200, 23, 2);
+  NeighborList list(0.37, c.storage);
+  list.set_cell_subdivision(c.subdivision);
+  PairTable<double> cut(2, 0.0);
+  cut.set(0, 0, 1.1);
+  cut.set(0, 1, 0.9);
+  cut.set(1, 1, 1.2);
+  list.set_species_cutoffs(cut);
+  SerialComm comm;
+  comm.build(p, box, list.ghost_width(p));
+  list.build(p, box);
+  const auto expected = all_pairs(p, box, [&](std::size_t i, std::size_t j) {
+    return list.pair_cutoff(p, i, j) + list.skin();
+  });
+  ASSERT_GT(expected.size(), 1000u);
+  const PairCount got = listed_pairs(p, list);
+  const int multiplicity = c.storage == NeighborStorage::full ? 2 : 1;
+  EXPECT_EQ(got.size(), expected.size());
+  for (const auto& pr : expected) {
+    auto it = got.find(pr);
+    ASSERT_NE(it, got.end()) << "missing pair " << pr.first << "-" << pr.second;
+    EXPECT_EQ(it->second, multiplicity) << "pair " << pr.first << "-" << pr.second;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Grids, NeighborListSubdivision,
+    ::testing::Values(SubdivisionCase{1, NeighborStorage::half, {true, true, true}},
+                      SubdivisionCase{2, NeighborStorage::half, {true, true, true}},
+                      SubdivisionCase{3, NeighborStorage::half, {true, true, true}},
+                      SubdivisionCase{4, NeighborStorage::half, {true, false, true}},
+                      SubdivisionCase{3, NeighborStorage::full, {true, true, false}},
+                      SubdivisionCase{1, NeighborStorage::full, {false, true, true}}));
+
 TEST(NeighborList, RebuildTriggerAtHalfSkin) {
   const Box box = Box::cube(10.0);
   ParticleData p = random_particles(box, 200, 3, 1);
