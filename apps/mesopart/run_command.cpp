@@ -87,6 +87,10 @@ Command add_run_command(CLI::App& app) {
         fmt::print(stderr, "mesopart: could not write the last state: {}\n", e.what());
       }
     });
+    // Set up now (a no-op if minimisation did): its checks stop bad physics before any output,
+    // and its notes (e.g. the granular contact time) belong at the head of the log.
+    if (!sim.is_set_up()) sim.setup();
+    for (const std::string& note : sim.setup_notes()) fmt::print(stderr, "mesopart: {}\n", note);
     const std::uint64_t start_step = sys.step;
     const std::uint64_t steps = total - start_step;
     Progress progress(steps, start_step, config.progress_every, opt->quiet);

@@ -2,6 +2,7 @@
 // per interaction per step; the per-pair work inside is templated and inlined.
 #pragma once
 #include <string>
+#include <vector>
 
 #include "mesopart/core/bytes.hpp"
 #include "mesopart/core/mat3.hpp"
@@ -41,6 +42,10 @@ class Interaction {
   /// Adds forces on the locals (full list) or on locals and ghosts (half list).
   virtual void compute(System& system, const NeighborList& list, const ForceFlags& flags,
                        ForceTally& tally) = 0;
+  /// Called once by Simulation::setup, after the first neighbour-list build: throws Error for
+  /// physics this interaction cannot run (e.g. a time step above the safe fraction of the
+  /// stiffest contact), and may append one-line notes for the log (e.g. the contact time).
+  virtual void check_setup(const System& /*system*/, std::vector<std::string>& /*notes*/) const {}
   /// Internal state to carry across a checkpoint (contact history and the like).
   virtual void save_state(ByteWriter&) const {}
   virtual void load_state(ByteReader&) {}

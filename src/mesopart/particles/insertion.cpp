@@ -424,10 +424,12 @@ void insert_random(System& system, std::size_t count, const RadiusDistribution& 
       break;
     }
     if (!done)
-      throw Error(fmt::format("could only place {} of {} spheres: packing fraction {:.3g} is too "
-                              "high for random insertion",
-                              k, count, target_phi),
+      throw Error(fmt::format("placed {} of {} spheres before giving up after {} failed "
+                              "attempts in a row: packing fraction {:.3g} is too high for random "
+                              "insertion (nothing was added)",
+                              k, count, options.max_attempts_per_sphere, target_phi),
                   kWhere,
+                  "use a larger region or box, or insert fewer spheres; for a dense packing "
                   "use a lattice, or insert at a lower packing fraction and compress the box");
   }
 

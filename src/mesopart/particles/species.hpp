@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/core/vec3.hpp"
 
 namespace mesopart {
 
@@ -12,6 +13,10 @@ struct Species {
   std::string name;
   double mass = 1.0;
   double radius = 0.5;
+  /// fixed particle: not moved by forces (substrate); infinite mass in contacts
+  bool frozen = false;
+  Vec3 move_velocity{};     ///< a frozen particle's prescribed velocity (after move_start)
+  double move_start = 0.0;  ///< time from which a frozen particle moves at move_velocity
 };
 
 class SpeciesTable {

@@ -15,6 +15,7 @@
 #include "mesopart/integrators/barostat.hpp"
 #include "mesopart/integrators/berendsen.hpp"
 #include "mesopart/integrators/groot_warren.hpp"
+#include "mesopart/integrators/nve_sphere.hpp"
 #include "mesopart/integrators/shardlow.hpp"
 #include "mesopart/integrators/velocity_verlet.hpp"
 #include "mesopart/interactions/dpd_thermostat.hpp"
@@ -24,6 +25,7 @@
 #include "mesopart/particles/insertion.hpp"
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/velocities.hpp"
+#include "mesopart/simulation/config_granular.hpp"
 #include "mesopart/simulation/observers/analysis_observers.hpp"
 #include "mesopart/simulation/observers/dpd_temperature_check.hpp"
 #include "mesopart/simulation/observers/writers.hpp"
@@ -107,6 +109,16 @@ SpeciesTable read_species(const TomlTable& root) {
       t.fail("name", fmt::format("species '{}' is defined twice", s.name));
     s.mass = t.optional<double>("mass", 1.0, Range::positive());
     s.radius = t.optional<double>("radius", 0.5, Range::positive());
+    s.frozen = t.optional<bool>("frozen", false);
+    if (s.frozen) {
+      s.move_velocity = t.optional<Vec3>("move_velocity", Vec3{});
+      s.move_start = t.optional<double>("move_start", 0.0, Range::non_negative());
+    } else {
+      t.forbid("move_velocity", "only a frozen species (frozen = true) moves at a prescribed "
+                                "velocity");
+      t.forbid("move_start", "only a frozen species (frozen = true) moves at a prescribed "
+                             "velocity");
+    }
     species.add(s);
     t.finish();
   }
@@ -295,6 +307,19 @@ void fill_random(const TomlTable& t, const BoxSpec& box_spec, System& system) {
   const SpeciesMix mix = read_mix(t, system.species, count);
   const auto mass_density = t.find<double>("mass_density", Range::positive());
   InsertionOptions options;
+  const auto region_lo = t.find<Vec3>("region_lo");
+  const auto region_hi = t.find<Vec3>("region_hi");
+  if (region_lo.has_value() != region_hi.has_value())
+    t.fail(region_lo ? "region_lo" : "region_hi",
+           fmt::format("{} and {} go together", t.key_path("region_lo"), t.key_path("region_hi")));
+  if (region_lo) {
+    for (int d = 0; d < 3; ++d)
+      if (!((*region_hi)[d] > (*region_lo)[d]))
+        t.fail("region_hi", fmt::format("{} must exceed {} on every axis ({}: {} <= {})",
+                                        t.key_path("region_hi"), t.key_path("region_lo"),
+                                        "xyz"[d], (*region_hi)[d], (*region_lo)[d]));
+    options.region = InsertionRegion{*region_lo, *region_hi};
+  }
   options.max_attempts_per_sphere =
       t.optional<std::uint64_t>("max_attempts", options.max_attempts_per_sphere, Range::positive());
 
@@ -408,7 +433,8 @@ std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
   const std::string source = t.required_choice("source", {"lattice", "random", "file"});
   if (source != "random")
     for (const char* key : {"radius_distribution", "radius", "large_radius", "large_fraction",
-                            "lognormal_sigma", "mass_density", "max_attempts"})
+                            "lognormal_sigma", "mass_density", "max_attempts", "region_lo",
+                            "region_hi"})
       t.forbid(key, "it is used only with source = \"random\"");
   if (source != "lattice") t.forbid("lattice", "it is used only with source = \"lattice\"");
   if (source != "file") {
@@ -675,7 +701,13 @@ std::unique_ptr<Integrator> read_integrator(const TomlTable& root, System& syste
                                             const DpdThermostats& dpd) {
   const TomlTable t = root.required_table("integrator");
   const std::string style =
-      t.required_choice("style", {"nve", "berendsen", "dpd_vv", "shardlow"});
+      t.required_choice("style", {"nve", "nve_sphere", "berendsen", "dpd_vv", "shardlow"});
+  for (int k = 0; k < system.species.size(); ++k)
+    if (system.species[k].frozen && style != "nve_sphere")
+      t.fail("style",
+             fmt::format("species '{}' is frozen, which only {} = \"nve_sphere\" honours",
+                         system.species[k].name, t.key_path("style")),
+             "use style = \"nve_sphere\" (velocity Verlet with rotation, for granular runs)");
   system.dt = t.required<double>("dt", Range::positive());
   std::unique_ptr<Integrator> integrator;
   if (style != "berendsen") {
@@ -710,6 +742,8 @@ std::unique_ptr<Integrator> read_integrator(const TomlTable& root, System& syste
                                fmt::join(dpd.pair_paths, ", ")),
              "give exactly one [[pair]] with style = \"dpd\" or \"dpd_thermostat\"");
     integrator = std::make_unique<ShardlowS1>(*dpd.thermostats.front());
+  } else if (style == "nve_sphere") {
+    integrator = std::make_unique<NveSphere>();
   } else {
     integrator = std::make_unique<VelocityVerlet>();
   }
@@ -798,7 +832,7 @@ struct Outputs {
 };
 
 Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uint64_t steps,
-                    Simulation& sim) {
+                    const GranularParts& granular, Simulation& sim) {
   const TomlTable t = root.table("output");
   Outputs out;
   const std::string dir = t.optional<std::string>("directory", ".");
@@ -849,11 +883,13 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
   out.progress_every =
       progress.optional<std::uint64_t>("every", std::max<std::uint64_t>(1, steps / 100));
   progress.finish();
+  read_granular_outputs(t, out.directory, append, granular, sim);
   t.finish();
   return out;
 }
 
-void read_analysis(const TomlTable& root, const fs::path& out_dir, Simulation& sim) {
+void read_analysis(const TomlTable& root, const fs::path& out_dir, bool append,
+                   const GranularParts& granular, Simulation& sim) {
   const TomlTable t = root.table("analysis");
   const System& system = sim.system();
 
@@ -904,6 +940,7 @@ void read_analysis(const TomlTable& root, const fs::path& out_dir, Simulation& s
                                       window ? output_path(out_dir, fit_file) : std::string{}));
     msd.finish();
   }
+  read_granular_analysis(t, out_dir, append, granular, sim);
   t.finish();
 }
 
@@ -921,6 +958,13 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
 
   system.species = read_species(root);
   const BoxSpec box = read_box(root);
+  if (!root.tables("substrate").empty()) {
+    if (!box.box)
+      root.tables("substrate").front().fail(
+          "species", "[[substrate]] needs a [box] with lengths (or lo and hi) to cover");
+    system.box = *box.box;
+    add_substrates(root, system);
+  }
   const std::optional<double> kT = read_particles(root, box, input_dir, system);
   config.initial_kT = kT.value_or(0.0);
   config.assigned_velocities = kT.has_value();
@@ -943,6 +987,8 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
       dpd.kT = pair_kT;
     }
   }
+
+  const GranularParts granular = read_granular(root, system, interactions);
 
   std::unique_ptr<Integrator> integrator =
       read_barostat(root, system, read_integrator(root, system, dpd));
@@ -967,11 +1013,11 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
   sim.neighbor_list().set_skin(skin);
   sim.set_sort_every(sort_every);
 
-  const Outputs out = read_output(root, options, config.steps, sim);
+  const Outputs out = read_output(root, options, config.steps, granular, sim);
   config.output_directory = out.directory.string();
   config.checkpoint = out.checkpoint;
   config.progress_every = out.progress_every;
-  read_analysis(root, out.directory, sim);
+  read_analysis(root, out.directory, options.resume, granular, sim);
   // DPD holds T only on average and only for a small enough dt: the run ends with a check.
   if (!dpd.thermostats.empty() && dpd.kT > 0.0)
     sim.add_observer(std::make_unique<DpdTemperatureCheck>(dpd.kT, kDpdTemperatureCheckEvery));

@@ -108,6 +108,8 @@ void Simulation::setup() {
   } else {
     rebuild();
   }
+  setup_notes_.clear();
+  for (const auto& inter : interactions_) inter->check_setup(system_, setup_notes_);
   ready_ = true;
   if (resumed_) {
     // Keep the forces saved in the checkpoint: velocity-dependent forces (DPD) were evaluated

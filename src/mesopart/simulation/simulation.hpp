@@ -58,6 +58,11 @@ class Simulation {
 
   /// Checks the set-up, builds ghosts and neighbour list, evaluates forces. Idempotent.
   void setup();
+  /// Lines the interactions' set-up checks left for the log (e.g. the granular contact
+  /// time), from the last setup().
+  const std::vector<std::string>& setup_notes() const { return setup_notes_; }
+  /// setup() has run since the last change of interactions.
+  bool is_set_up() const { return ready_; }
   /// Runs `steps` steps, calling due observers after each step (and at the start step
   /// unless `observe_start` is false, as on a resume).
   void run(std::uint64_t steps, bool observe_start = true);
@@ -101,6 +106,7 @@ class Simulation {
   std::uint64_t sort_every_ = 20;
   double max_kick_fraction_ = 0.5;
   bool ready_ = false;
+  std::vector<std::string> setup_notes_;
   bool resumed_ = false;  ///< load_state ran: rebuild the list from its saved reference
   bool half_list_ = false;
   ForceTally tally_;

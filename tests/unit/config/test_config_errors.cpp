@@ -162,7 +162,7 @@ TEST(ConfigErrors, BadChoiceListsTheChoices) {
   EXPECT_EQ(e.where(), at_line(text, "leapfrog", "integrator.style"));
   EXPECT_EQ(e.message(),
             "integrator.style = \"leapfrog\" is not a valid choice: must be one of "
-            "\"nve\", \"berendsen\", \"dpd_vv\", \"shardlow\"");
+            "\"nve\", \"nve_sphere\", \"berendsen\", \"dpd_vv\", \"shardlow\"");
 }
 
 TEST(ConfigErrors, BadPairStyleListsTheRegisteredStyles) {

@@ -1,3 +1,4 @@
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -160,10 +161,25 @@ TEST(Insertion, TooDenseGivesAClearErrorAndAddsNothing) {
     FAIL() << "expected an Error";
   } catch (const Error& e) {
     const std::string what = e.what();
-    EXPECT_NE(what.find("could only place"), std::string::npos) << what;
-    EXPECT_NE(what.find("of 1000 spheres: packing fraction 0.6 is too high"), std::string::npos)
-        << what;
+    EXPECT_NE(what.find("packing fraction 0.6 is too high"), std::string::npos) << what;
+    EXPECT_NE(e.hint().find("larger region or box"), std::string::npos) << e.hint();
+    EXPECT_NE(e.hint().find("fewer spheres"), std::string::npos) << e.hint();
     EXPECT_NE(e.hint().find("lattice"), std::string::npos);
+    // "placed N of 1000 spheres": N must be the true count. The same seed replays the same
+    // attempts, so N spheres go in, and the (N+1)-th is the one that failed.
+    const auto at = what.find("placed ");
+    ASSERT_NE(at, std::string::npos) << what;
+    const std::size_t placed = std::stoul(what.substr(at + 7));
+    EXPECT_NE(what.find(fmt::format("placed {} of 1000 spheres", placed)), std::string::npos)
+        << what;
+    EXPECT_GT(placed, 100u);
+    EXPECT_LT(placed, 1000u);
+    System replay = cube_for(1000, radii, 0.6);
+    EXPECT_NO_THROW(insert_random(replay, placed, radii, 0, ParticleMass::fixed(1.0), 3, opt));
+    EXPECT_EQ(replay.particles.n_local(), placed);
+    System one_more = cube_for(1000, radii, 0.6);
+    EXPECT_THROW(insert_random(one_more, placed + 1, radii, 0, ParticleMass::fixed(1.0), 3, opt),
+                 Error);
   }
   EXPECT_EQ(s.particles.n_local(), 0u);
 }

@@ -1,0 +1,262 @@
+#include "mesopart/simulation/config_granular.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include "mesopart/core/error.hpp"
+#include "mesopart/interactions/granular/granular_pair.hpp"
+#include "mesopart/interactions/granular/walls.hpp"
+#include "mesopart/interactions/gravity.hpp"
+#include "mesopart/particles/substrate.hpp"
+#include "mesopart/simulation/observers/granular_observers.hpp"
+#include "mesopart/simulation/simulation.hpp"
+
+namespace mesopart {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+int species_named(const TomlTable& t, std::string_view key, const std::string& name,
+                  const SpeciesTable& species) {
+  const int k = species.find(name);
+  if (k < 0) {
+    std::vector<std::string> names;
+    for (const Species& s : species.all()) names.push_back("\"" + s.name + "\"");
+    t.fail(key, fmt::format("{}: unknown species '{}'", t.key_path(key), name),
+           fmt::format("the [[species]] are {}", fmt::join(names, ", ")));
+  }
+  return k;
+}
+
+/// The material keys shared by [[granular.material]] and [[wall]].
+GranularMaterial read_material(const TomlTable& t) {
+  GranularMaterial m;
+  m.young = t.required<double>("young", Range::positive());
+  m.poisson = t.optional<double>("poisson", 0.3, Range::open(-1.0, 0.5));
+  m.restitution = t.optional<double>("restitution", 1.0, Range::open_closed(0.0, 1.0));
+  m.mu_s = t.optional<double>("mu_s", 0.0, Range::non_negative());
+  m.mu_k = t.optional<double>("mu_k", m.mu_s, Range::non_negative());
+  if (m.mu_k > m.mu_s)
+    t.fail("mu_k", fmt::format("{} = {} exceeds mu_s = {}", t.key_path("mu_k"), m.mu_k, m.mu_s),
+           "kinetic friction cannot exceed static friction");
+  m.hkk_a = t.optional<double>("hkk_a", 0.0, Range::non_negative());
+  return m;
+}
+
+std::string output_file(const fs::path& dir, const std::string& file) {
+  const fs::path p(file);
+  return p.is_absolute() ? file : (dir / p).string();
+}
+
+}  // namespace
+
+void add_substrates(const TomlTable& root, System& system) {
+  for (const TomlTable& t : root.tables("substrate")) {
+    const std::string name = t.required<std::string>("species");
+    const int k = species_named(t, "species", name, system.species);
+    const Species& s = system.species[k];
+    if (!s.frozen)
+      t.fail("species",
+             fmt::format("{} = \"{}\": a substrate is made of fixed spheres, but species '{}' "
+                         "is not frozen",
+                         t.key_path("species"), name, name),
+             fmt::format("set frozen = true in the [[species]] table of '{}'", name));
+    SheetOptions o;
+    o.species = k;
+    o.radius = t.optional<double>("radius", s.radius, Range::positive());
+    o.mass = s.mass;
+    o.z = t.required<double>("z");
+    o.spacing = t.optional<double>("spacing", 0.0, Range::non_negative());
+    const std::string lattice = t.optional_choice("lattice", "hexagonal", {"hexagonal", "square"});
+    o.lattice = lattice == "square" ? SheetOptions::Lattice::square
+                                    : SheetOptions::Lattice::hexagonal;
+    try {
+      add_substrate_sheet(system, o);
+    } catch (const Error& e) {
+      throw Error(e.message(), t.where(), e.hint());
+    }
+    t.finish();
+  }
+}
+
+GranularParts read_granular(const TomlTable& root, const System& system,
+                            std::vector<std::unique_ptr<Interaction>>& out) {
+  GranularParts parts;
+  const TomlTable g = root.table("gravity");
+  if (g.present()) {
+    parts.gravity = g.required<Vec3>("g");
+    out.push_back(std::make_unique<Gravity>(parts.gravity));
+    g.finish();
+  }
+  const TomlTable t = root.table("granular");
+  const std::vector<TomlTable> walls = root.tables("wall");
+  if (!t.present()) {
+    if (!walls.empty())
+      walls.front().fail("name", "[[wall]] needs the contact law of a [granular] table",
+                         "add [granular] with normal = \"hertz\" (or hooke, hkk) and a "
+                         "[[granular.material]] per species");
+    return parts;
+  }
+  ContactSettings settings;
+  const std::string normal = t.optional_choice("normal", "hertz", {"hooke", "hertz", "hkk"});
+  settings.normal = normal == "hooke"   ? NormalModel::hooke
+                    : normal == "hertz" ? NormalModel::hertz
+                                        : NormalModel::hkk;
+  const std::string tangential =
+      t.optional_choice("tangential", normal == "hooke" ? "linear" : "mindlin",
+                        {"none", "linear", "mindlin"});
+  settings.tangential = tangential == "none"     ? TangentialModel::none
+                        : tangential == "linear" ? TangentialModel::linear
+                                                 : TangentialModel::mindlin;
+  if (settings.normal == NormalModel::hooke)
+    settings.kn = t.required<double>("kn", Range::positive());
+  else
+    t.forbid("kn", "the Hertz laws take their stiffness from young and poisson");
+  if (settings.tangential == TangentialModel::linear)
+    settings.kt_over_kn = t.optional<double>("kt_over_kn", 2.0 / 7.0, Range::positive());
+  else
+    t.forbid("kt_over_kn", "it is used only with tangential = \"linear\"");
+  settings.tangential_damping = t.optional<bool>("tangential_damping", true);
+  settings.limit_damping = t.optional<bool>("limit_damping", false);
+
+  const int ns = system.species.size();
+  std::vector<GranularMaterial> materials(static_cast<std::size_t>(ns));
+  std::vector<std::string> material_where(static_cast<std::size_t>(ns));
+  for (const TomlTable& m : t.tables("material")) {
+    const auto names = m.required<std::vector<std::string>>("species");
+    const GranularMaterial mat = read_material(m);
+    for (const std::string& name : names) {
+      const int k = species_named(m, "species", name, system.species);
+      if (!material_where[static_cast<std::size_t>(k)].empty())
+        m.fail("species", fmt::format("species '{}' has a second [[granular.material]] (the "
+                                      "first at {})",
+                                      name, material_where[static_cast<std::size_t>(k)]));
+      materials[static_cast<std::size_t>(k)] = mat;
+      material_where[static_cast<std::size_t>(k)] = m.where("species");
+    }
+    m.finish();
+  }
+  std::vector<bool> frozen(static_cast<std::size_t>(ns));
+  for (int k = 0; k < ns; ++k) {
+    frozen[static_cast<std::size_t>(k)] = system.species[k].frozen;
+    if (material_where[static_cast<std::size_t>(k)].empty())
+      t.fail("material",
+             fmt::format("species '{}' has no [[granular.material]]: every species needs "
+                         "young, poisson, restitution and friction",
+                         system.species[k].name),
+             fmt::format("add\n  [[granular.material]]\n  species = [\"{}\"]\n  young = 3e9",
+                         system.species[k].name));
+  }
+  auto pair = std::make_unique<GranularPair>(settings, materials, frozen);
+  parts.pair = pair.get();
+  out.push_back(std::move(pair));
+
+  std::vector<WallSpec> specs;
+  for (const TomlTable& w : walls) {
+    WallSpec s;
+    s.name = w.optional<std::string>("name", fmt::format("wall{}", specs.size()));
+    s.point = w.required<Vec3>("point");
+    s.normal = w.required<Vec3>("normal");
+    if (norm2(s.normal) == 0.0)
+      w.fail("normal", fmt::format("{} is the zero vector", w.key_path("normal")),
+             "give the direction into the region the particles live in, e.g. [0, 0, 1]");
+    s.velocity = w.optional<Vec3>("velocity", Vec3{});
+    s.start_time = w.optional<double>("start_time", 0.0, Range::non_negative());
+    s.material = read_material(w);
+    specs.push_back(s);
+    w.finish();
+  }
+  if (!specs.empty()) {
+    auto wall_set = std::make_unique<Walls>(settings, materials, frozen, specs);
+    parts.walls = wall_set.get();
+    out.push_back(std::move(wall_set));
+  }
+  t.finish();
+  return parts;
+}
+
+void read_granular_outputs(const TomlTable& output, const fs::path& dir, bool append,
+                           const GranularParts& parts, Simulation& sim) {
+  const TomlTable w = output.table("walls");
+  if (w.present()) {
+    if (!parts.walls) w.fail("every", "[output.walls] needs at least one [[wall]]");
+    const auto every = w.optional<std::uint64_t>("every", 100);
+    const std::string file = w.optional<std::string>("file", "walls.csv");
+    if (every > 0)
+      sim.add_observer(
+          std::make_unique<WallWriter>(output_file(dir, file), every, append, *parts.walls));
+    w.finish();
+  }
+  const TomlTable s = output.table("substrates");
+  if (s.present()) {
+    std::vector<int> frozen;
+    for (int k = 0; k < sim.system().species.size(); ++k)
+      if (sim.system().species[k].frozen) frozen.push_back(k);
+    if (frozen.empty()) s.fail("every", "[output.substrates] needs a frozen species");
+    const auto every = s.optional<std::uint64_t>("every", 100);
+    const std::string file = s.optional<std::string>("file", "substrates.csv");
+    if (every > 0)
+      sim.add_observer(std::make_unique<SubstrateWriter>(output_file(dir, file), every, append,
+                                                         frozen, parts.gravity));
+    s.finish();
+  }
+  const TomlTable c = output.table("contacts");
+  if (c.present()) {
+    if (!parts.pair) c.fail("every", "[output.contacts] needs a [granular] contact law");
+    const auto every = c.optional<std::uint64_t>("every", 1000);
+    const std::string file = c.optional<std::string>("file", "contacts.csv");
+    if (every > 0)
+      sim.add_observer(std::make_unique<ContactWriter>(output_file(dir, file), every, append,
+                                                       parts.pair, parts.walls));
+    c.finish();
+  }
+}
+
+void read_granular_analysis(const TomlTable& analysis, const fs::path& dir, bool append,
+                            const GranularParts& parts, Simulation& sim) {
+  const TomlTable t = analysis.table("granular");
+  if (!t.present()) return;
+  (void)parts;
+  const System& system = sim.system();
+  const auto every = t.optional<std::uint64_t>("every", 100, Range::positive());
+  const std::string file = t.optional<std::string>("file", "granular.csv");
+  const std::string histogram = t.optional<std::string>("histogram_file", "");
+  PackingOptions packing;
+  CoordinationOptions coordination;
+  const auto lo = t.find<Vec3>("region_lo");
+  const auto hi = t.find<Vec3>("region_hi");
+  if (lo.has_value() != hi.has_value())
+    t.fail(lo ? "region_lo" : "region_hi",
+           fmt::format("{} and {} go together", t.key_path("region_lo"), t.key_path("region_hi")));
+  if (lo) {
+    for (int d = 0; d < 3; ++d)
+      if (!((*hi)[d] > (*lo)[d]))
+        t.fail("region_hi", fmt::format("{} must exceed {} on every axis", t.key_path("region_hi"),
+                                        t.key_path("region_lo")));
+    packing.region = std::make_pair(*lo, *hi);
+    coordination.region = std::make_pair(*lo, *hi);
+  }
+  // Frozen species (substrates) are neither counted nor counted as partners.
+  const int ns = system.species.size();
+  packing.count_species.assign(static_cast<std::size_t>(ns), true);
+  coordination.count_species.assign(static_cast<std::size_t>(ns), true);
+  coordination.exclude_partner_species.assign(static_cast<std::size_t>(ns), false);
+  for (int k = 0; k < ns; ++k)
+    if (system.species[k].frozen) {
+      packing.count_species[static_cast<std::size_t>(k)] = false;
+      coordination.count_species[static_cast<std::size_t>(k)] = false;
+      coordination.exclude_partner_species[static_cast<std::size_t>(k)] = true;
+    }
+  coordination.remove_rattlers = t.optional<bool>("remove_rattlers", false);
+  coordination.rattler_threshold =
+      t.optional<int>("rattler_threshold", coordination.rattler_threshold, Range::closed(1, 12));
+  coordination.contact_tolerance =
+      t.optional<double>("contact_tolerance", 0.0, Range::non_negative());
+  sim.add_observer(std::make_unique<GranularStatsWriter>(
+      output_file(dir, file), histogram.empty() ? std::string{} : output_file(dir, histogram),
+      every, append, packing, coordination));
+  t.finish();
+}
+
+}  // namespace mesopart

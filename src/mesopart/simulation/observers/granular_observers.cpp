@@ -1,0 +1,170 @@
+#include "mesopart/simulation/observers/granular_observers.hpp"
+
+#include <fmt/format.h>
+
+#include "mesopart/analysis/csv.hpp"
+#include "mesopart/core/deterministic_sum.hpp"
+#include "mesopart/interactions/granular/granular_pair.hpp"
+#include "mesopart/interactions/granular/walls.hpp"
+#include "mesopart/simulation/observers/writers.hpp"
+#include "mesopart/simulation/simulation.hpp"
+
+namespace mesopart {
+
+namespace {
+std::string number(double v) { return format_csv_number(v); }
+}  // namespace
+
+std::pair<double, double> granular_kinetic_energy(const Simulation& sim) {
+  const System& system = sim.system();
+  const ParticleData& p = system.particles;
+  struct Ke {
+    double translation = 0, rotation = 0;
+    Ke& operator+=(const Ke& o) {
+      translation += o.translation;
+      rotation += o.rotation;
+      return *this;
+    }
+  };
+  const Ke ke = block_sum<Ke>(p.n_local(), [&](std::size_t i) {
+    Ke k;
+    if (system.species[p.species[i]].frozen) return k;
+    k.translation = 0.5 * p.mass[i] * norm2(p.v[i]);
+    k.rotation = 0.5 * 0.4 * p.mass[i] * p.radius[i] * p.radius[i] * norm2(p.omega[i]);
+    return k;
+  });
+  return {ke.translation, ke.rotation};
+}
+
+WallWriter::WallWriter(std::string path, std::uint64_t every, bool append, const Walls& walls)
+    : Observer(every), walls_(&walls), out_(open_output(path, append)) {
+  if (!append) *out_ << "step,time,wall,position,fx,fy,fz,normal_force,stress,contacts\n";
+}
+
+void WallWriter::observe(const Simulation& sim) {
+  const System& s = sim.system();
+  const auto& forces = walls_->wall_forces();
+  for (std::size_t k = 0; k < walls_->specs().size(); ++k) {
+    const WallSpec& w = walls_->specs()[k];
+    const Vec3 point = walls_->wall_point(k, s.time);
+    const Vec3& f = forces[k];
+    const double normal_force = -dot(f, w.normal);
+    double stress = std::nan("");
+    try {
+      stress = normal_force / walls_->wall_area(k, s.box);
+    } catch (const Error&) {
+      // A wall that is not axis-aligned has no box cross-section: stress stays nan.
+    }
+    *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time), k,
+                         number(dot(point, w.normal)), number(f.x), number(f.y), number(f.z),
+                         number(normal_force), number(stress), walls_->contact_counts()[k]);
+  }
+}
+
+SubstrateWriter::SubstrateWriter(std::string path, std::uint64_t every, bool append,
+                                 std::vector<int> species, Vec3 gravity)
+    : Observer(every),
+      species_(std::move(species)),
+      gravity_(gravity),
+      out_(open_output(path, append)) {
+  if (!append) *out_ << "step,time,species,z_mean,fx,fy,fz,stress_z,gap,strain\n";
+}
+
+void SubstrateWriter::observe(const Simulation& sim) {
+  const System& s = sim.system();
+  const ParticleData& p = s.particles;
+  std::vector<Vec3> force(species_.size());
+  std::vector<double> z_sum(species_.size(), 0.0);
+  std::vector<std::size_t> count(species_.size(), 0);
+  for (std::size_t i = 0; i < p.n_local(); ++i)
+    for (std::size_t k = 0; k < species_.size(); ++k)
+      if (p.species[i] == species_[k]) {
+        force[k] += p.f[i] - gravity_ * p.mass[i];
+        z_sum[k] += s.box.unwrap(p.x[i], p.image[i]).z;
+        ++count[k];
+      }
+  std::vector<double> z_mean(species_.size());
+  for (std::size_t k = 0; k < species_.size(); ++k)
+    z_mean[k] = count[k] ? z_sum[k] / static_cast<double>(count[k]) : std::nan("");
+  double gap = std::nan(""), strain = std::nan("");
+  if (species_.size() >= 2) {
+    gap = z_mean[1] - z_mean[0];
+    if (!initial_gap_) initial_gap_ = gap;
+    strain = 1.0 - gap / *initial_gap_;
+  }
+  const double area = s.box.length(0) * s.box.length(1);
+  for (std::size_t k = 0; k < species_.size(); ++k)
+    *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time),
+                         s.species[species_[k]].name, number(z_mean[k]), number(force[k].x),
+                         number(force[k].y), number(force[k].z), number(force[k].z / area),
+                         number(gap), number(strain));
+}
+
+void SubstrateWriter::save_state(ByteWriter& w) const {
+  w.put<std::uint8_t>(initial_gap_ ? 1 : 0);
+  w.put(initial_gap_.value_or(0.0));
+}
+
+void SubstrateWriter::load_state(ByteReader& r) {
+  const bool has = r.get<std::uint8_t>() != 0;
+  const double gap = r.get<double>();
+  if (has) initial_gap_ = gap;
+}
+
+GranularStatsWriter::GranularStatsWriter(std::string path, std::string histogram_path,
+                                         std::uint64_t every, bool append, PackingOptions packing,
+                                         CoordinationOptions coordination)
+    : Observer(every),
+      packing_(std::move(packing)),
+      coordination_(std::move(coordination)),
+      out_(open_output(path, append)) {
+  if (!append)
+    *out_ << "step,time,kinetic_energy,translational_ke,rotational_ke,packing_fraction,"
+             "mean_coordination,counted,rattlers,contacts\n";
+  if (!histogram_path.empty()) {
+    histogram_ = open_output(histogram_path, append);
+    if (!append) *histogram_ << "step,time,z,count\n";
+  }
+}
+
+void GranularStatsWriter::observe(const Simulation& sim) {
+  const System& s = sim.system();
+  const auto [translation, rotation] = granular_kinetic_energy(sim);
+  const double phi = packing_fraction(s.particles, s.box, packing_);
+  const CoordinationResult z = coordination(s.particles, s.box, coordination_);
+  *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time),
+                       number(translation + rotation), number(translation), number(rotation),
+                       number(phi), number(z.mean), z.counted, z.rattlers, z.contacts);
+  if (histogram_)
+    for (std::size_t k = 0; k < z.histogram.size(); ++k)
+      *histogram_ << fmt::format("{},{},{},{}\n", s.step, number(s.time), k, z.histogram[k]);
+}
+
+void GranularStatsWriter::finish(const Simulation&) {
+  out_->flush();
+  if (histogram_) histogram_->flush();
+}
+
+ContactWriter::ContactWriter(std::string path, std::uint64_t every, bool append,
+                             const GranularPair* pair, const Walls* walls)
+    : Observer(every), pair_(pair), walls_(walls), out_(open_output(path, append)) {
+  if (!append) *out_ << "step,time,tag_i,partner,px,py,pz,nx,ny,nz,overlap,fn,ftx,fty,ftz\n";
+}
+
+void ContactWriter::observe(const Simulation& sim) {
+  const System& s = sim.system();
+  std::vector<ContactRecord> all;
+  if (pair_) all = pair_->contacts(s, sim.neighbor_list());
+  if (walls_) {
+    const std::vector<ContactRecord> w = walls_->contacts(s);
+    all.insert(all.end(), w.begin(), w.end());
+  }
+  for (const ContactRecord& c : all)
+    *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", s.step,
+                         number(s.time), c.tag_i, c.partner, number(c.point.x),
+                         number(c.point.y), number(c.point.z), number(c.normal.x),
+                         number(c.normal.y), number(c.normal.z), number(c.overlap),
+                         number(c.f_n), number(c.f_t.x), number(c.f_t.y), number(c.f_t.z));
+}
+
+}  // namespace mesopart
