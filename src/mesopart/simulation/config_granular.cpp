@@ -248,7 +248,6 @@ void read_granular_analysis(const TomlTable& analysis, const fs::path& dir, bool
       coordination.count_species[static_cast<std::size_t>(k)] = false;
       coordination.exclude_partner_species[static_cast<std::size_t>(k)] = true;
     }
-  coordination.remove_rattlers = t.optional<bool>("remove_rattlers", false);
   coordination.rattler_threshold =
       t.optional<int>("rattler_threshold", coordination.rattler_threshold, Range::closed(1, 12));
   coordination.contact_tolerance =

@@ -88,9 +88,11 @@ void SubstrateWriter::observe(const Simulation& sim) {
     z_mean[k] = count[k] ? z_sum[k] / static_cast<double>(count[k]) : std::nan("");
   double gap = std::nan(""), strain = std::nan("");
   if (species_.size() >= 2) {
-    gap = z_mean[1] - z_mean[0];
-    if (!initial_gap_) initial_gap_ = gap;
-    strain = 1.0 - gap / *initial_gap_;
+    gap = z_mean.back() - z_mean.front();
+    // The bed's strain counts from the first sample at which the upper sheet carries a
+    // contact force (it has reached the grains); 0 before.
+    if (!initial_gap_ && norm2(force.back()) > 0.0) initial_gap_ = gap;
+    strain = initial_gap_ ? 1.0 - gap / *initial_gap_ : 0.0;
   }
   const double area = s.box.length(0) * s.box.length(1);
   for (std::size_t k = 0; k < species_.size(); ++k)
@@ -120,7 +122,7 @@ GranularStatsWriter::GranularStatsWriter(std::string path, std::string histogram
       out_(open_output(path, append)) {
   if (!append)
     *out_ << "step,time,kinetic_energy,translational_ke,rotational_ke,packing_fraction,"
-             "mean_coordination,counted,rattlers,contacts\n";
+             "mean_coordination,counted,contacts,mean_coordination_without_rattlers,rattlers\n";
   if (!histogram_path.empty()) {
     histogram_ = open_output(histogram_path, append);
     if (!append) *histogram_ << "step,time,z,count\n";
@@ -131,10 +133,16 @@ void GranularStatsWriter::observe(const Simulation& sim) {
   const System& s = sim.system();
   const auto [translation, rotation] = granular_kinetic_energy(sim);
   const double phi = packing_fraction(s.particles, s.box, packing_);
-  const CoordinationResult z = coordination(s.particles, s.box, coordination_);
-  *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time),
+  CoordinationOptions all = coordination_;
+  all.remove_rattlers = false;
+  const CoordinationResult z = coordination(s.particles, s.box, all);
+  CoordinationOptions force_bearing = coordination_;
+  force_bearing.remove_rattlers = true;
+  const CoordinationResult zr = coordination(s.particles, s.box, force_bearing);
+  *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time),
                        number(translation + rotation), number(translation), number(rotation),
-                       number(phi), number(z.mean), z.counted, z.rattlers, z.contacts);
+                       number(phi), number(z.mean), z.counted, z.contacts, number(zr.mean),
+                       zr.rattlers);
   if (histogram_)
     for (std::size_t k = 0; k < z.histogram.size(); ++k)
       *histogram_ << fmt::format("{},{},{},{}\n", s.step, number(s.time), k, z.histogram[k]);

@@ -38,8 +38,9 @@ class WallWriter final : public Observer {
 
 /// substrates.csv: step,time,species,z_mean,fx,fy,fz,stress_z,gap,strain — one row per frozen
 /// species. F = the contact force on the species (the sum of its particles' forces minus
-/// gravity's m g); stress_z = F_z / (L_x L_y). gap = z_mean(second frozen species) -
-/// z_mean(first), strain = 1 - gap / gap at the first sample (0 before any compression).
+/// gravity's m g); stress_z = F_z / (L_x L_y). gap = z_mean(last frozen species) -
+/// z_mean(first); strain = 1 - gap / gap0, where gap0 is the gap at the first sample at which
+/// the last frozen species (the upper sheet) carries a contact force; 0 before that.
 class SubstrateWriter final : public Observer {
  public:
   SubstrateWriter(std::string path, std::uint64_t every, bool append, std::vector<int> species,
@@ -58,8 +59,10 @@ class SubstrateWriter final : public Observer {
 };
 
 /// granular.csv: step,time,kinetic_energy,translational_ke,rotational_ke,packing_fraction,
-/// mean_coordination,counted,rattlers,contacts; and, when a histogram file
-/// is given, coordination histograms: step,time,z,count (one row per z).
+/// mean_coordination,counted,contacts,mean_coordination_without_rattlers,rattlers — <Z> over
+/// the counted particles (centres in the region, non-frozen), then again with the rattlers
+/// (fewer than rattler_threshold contacts, removed iteratively) left out; and, when a histogram
+/// file is given, the coordination histogram of all counted particles: step,time,z,count.
 class GranularStatsWriter final : public Observer {
  public:
   GranularStatsWriter(std::string path, std::string histogram_path, std::uint64_t every,

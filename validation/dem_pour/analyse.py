@@ -1,0 +1,81 @@
+#!/usr/bin/python3
+"""Packing fraction and coordination of the two pours (validation/dem_pour/run.sh).
+
+Reads WORK/{frictional,frictionless}/granular.csv (the [analysis.granular] output of
+examples/pour*.toml: a slab z = 0.2-0.45 mm inside the final bed), writes OUT/results.csv and
+OUT/pour.png. The settled values are the mean (and standard deviation) over the last quarter
+of the run. Usage: analyse.py WORK OUT
+"""
+import csv
+import os
+import sys
+
+import numpy as np
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+# Published values (see /work/shared/REFERENCES.md "Packings").
+REFERENCES = {
+    "frictionless": "phi 0.636-0.640 (random close packing), <Z> -> 6 without rattlers",
+    "frictional": "mu = 0.5: phi ~ 0.59, <Z> ~ 4.6 (Silbert et al., PRE 65, 031304 (2002))",
+}
+
+
+def read(path):
+    data = np.genfromtxt(path, delimiter=",", names=True)
+    return data
+
+
+def main():
+    work, out = sys.argv[1], sys.argv[2]
+    runs = {}
+    for name in ("frictionless", "frictional"):
+        runs[name] = read(os.path.join(work, name, "granular.csv"))
+    rows = []
+    fig, (ax_phi, ax_z) = plt.subplots(1, 2, figsize=(10, 4))
+    for name, style in (("frictionless", "-"), ("frictional", "--")):
+        d = runs[name]
+        t = d["time"]
+        late = t >= 0.75 * t[-1]
+        phi, z, zr = d["packing_fraction"], d["mean_coordination"], d[
+            "mean_coordination_without_rattlers"]
+        row = {
+            "run": name,
+            "phi": phi[late].mean(), "phi_std": phi[late].std(),
+            "z": z[late].mean(), "z_std": z[late].std(),
+            "z_without_rattlers": zr[late].mean(), "z_without_rattlers_std": zr[late].std(),
+            "rattler_fraction": (d["rattlers"][late] / np.maximum(d["counted"][late], 1)).mean(),
+            "kinetic_energy_end": d["kinetic_energy"][-1],
+            "reference": REFERENCES[name],
+        }
+        rows.append(row)
+        ax_phi.plot(t * 1e3, phi, style, label=name)
+        ax_z.plot(t * 1e3, z, style, label=f"{name}, all grains")
+        ax_z.plot(t * 1e3, zr, style, alpha=0.5, label=f"{name}, rattlers removed")
+    ax_phi.axhspan(0.636, 0.640, color="0.85", label="random close packing")
+    ax_phi.set_xlabel("t (ms)")
+    ax_phi.set_ylabel("packing fraction (slab z = 0.2-0.45 mm)")
+    ax_phi.legend(fontsize=8)
+    ax_z.axhline(6.0, color="0.6", lw=0.8)
+    ax_z.set_xlabel("t (ms)")
+    ax_z.set_ylabel("<Z>")
+    ax_z.legend(fontsize=8)
+    fig.suptitle("1000 spheres poured onto a substrate (Hertz-Mindlin, e = 0.5)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out, "pour.png"), dpi=120)
+    with open(os.path.join(out, "results.csv"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: (f"{v:.5g}" if isinstance(v, float) else v) for k, v in r.items()})
+    for r in rows:
+        print(f"{r['run']:>12}: phi = {r['phi']:.4f} +- {r['phi_std']:.4f}, <Z> = {r['z']:.3f}, "
+              f"without rattlers {r['z_without_rattlers']:.3f} (rattlers "
+              f"{100 * r['rattler_fraction']:.1f}%), KE at the end {r['kinetic_energy_end']:.3g} J"
+              f"   [{r['reference']}]")
+
+
+if __name__ == "__main__":
+    main()
