@@ -217,7 +217,6 @@ void read_granular_analysis(const TomlTable& analysis, const fs::path& dir, bool
                             const GranularParts& parts, Simulation& sim) {
   const TomlTable t = analysis.table("granular");
   if (!t.present()) return;
-  (void)parts;
   const System& system = sim.system();
   const auto every = t.optional<std::uint64_t>("every", 100, Range::positive());
   const std::string file = t.optional<std::string>("file", "granular.csv");
@@ -254,7 +253,7 @@ void read_granular_analysis(const TomlTable& analysis, const fs::path& dir, bool
       t.optional<double>("contact_tolerance", 0.0, Range::non_negative());
   sim.add_observer(std::make_unique<GranularStatsWriter>(
       output_file(dir, file), histogram.empty() ? std::string{} : output_file(dir, histogram),
-      every, append, packing, coordination));
+      every, append, packing, coordination, parts.walls));
   t.finish();
 }
 

@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <unordered_map>
+
 #include "mesopart/analysis/csv.hpp"
 #include "mesopart/core/deterministic_sum.hpp"
 #include "mesopart/interactions/granular/granular_pair.hpp"
@@ -115,10 +117,11 @@ void SubstrateWriter::load_state(ByteReader& r) {
 
 GranularStatsWriter::GranularStatsWriter(std::string path, std::string histogram_path,
                                          std::uint64_t every, bool append, PackingOptions packing,
-                                         CoordinationOptions coordination)
+                                         CoordinationOptions coordination, const Walls* walls)
     : Observer(every),
       packing_(std::move(packing)),
       coordination_(std::move(coordination)),
+      walls_(walls),
       out_(open_output(path, append)) {
   if (!append)
     *out_ << "step,time,kinetic_energy,translational_ke,rotational_ke,packing_fraction,"
@@ -138,6 +141,19 @@ void GranularStatsWriter::observe(const Simulation& sim) {
   const CoordinationResult z = coordination(s.particles, s.box, all);
   CoordinationOptions force_bearing = coordination_;
   force_bearing.remove_rattlers = true;
+  // Support from a substrate or a wall keeps a grain from being a rattler.
+  force_bearing.exclude_partner_species.assign(force_bearing.exclude_partner_species.size(),
+                                               false);
+  if (walls_) {
+    const ParticleData& p = s.particles;
+    std::unordered_map<std::int64_t, std::size_t> index;
+    for (std::size_t i = 0; i < p.n_local(); ++i) index[p.tag[i]] = i;
+    force_bearing.extra_contacts.assign(p.n_local(), 0);
+    for (const ContactRecord& c : walls_->contacts(s)) {
+      const auto it = index.find(c.tag_i);
+      if (it != index.end()) ++force_bearing.extra_contacts[it->second];
+    }
+  }
   const CoordinationResult zr = coordination(s.particles, s.box, force_bearing);
   *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time),
                        number(translation + rotation), number(translation), number(rotation),

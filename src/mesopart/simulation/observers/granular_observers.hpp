@@ -60,13 +60,17 @@ class SubstrateWriter final : public Observer {
 
 /// granular.csv: step,time,kinetic_energy,translational_ke,rotational_ke,packing_fraction,
 /// mean_coordination,counted,contacts,mean_coordination_without_rattlers,rattlers — <Z> over
-/// the counted particles (centres in the region, non-frozen), then again with the rattlers
-/// (fewer than rattler_threshold contacts, removed iteratively) left out; and, when a histogram
+/// the counted particles (centres in the region, non-frozen; contacts with frozen particles
+/// and walls not counted), then again with the rattlers left out: grains with fewer than
+/// rattler_threshold contacts, removed iteratively, where contacts with frozen particles
+/// (a substrate) and walls DO count, since they hold a grain up; and, when a histogram
 /// file is given, the coordination histogram of all counted particles: step,time,z,count.
 class GranularStatsWriter final : public Observer {
  public:
+  /// `walls` (may be null): their contacts count as support in the rattler test.
   GranularStatsWriter(std::string path, std::string histogram_path, std::uint64_t every,
-                      bool append, PackingOptions packing, CoordinationOptions coordination);
+                      bool append, PackingOptions packing, CoordinationOptions coordination,
+                      const Walls* walls);
   std::string name() const override { return "granular_stats"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override;
@@ -74,6 +78,7 @@ class GranularStatsWriter final : public Observer {
  private:
   PackingOptions packing_;
   CoordinationOptions coordination_;
+  const Walls* walls_;
   std::unique_ptr<std::ofstream> out_, histogram_;
 };
 
