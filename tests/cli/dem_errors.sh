@@ -3,16 +3,15 @@
 # file alone shows, integrator.dt or the wall for the set-up checks) and why, before step 0:
 # no output file gets a data row. Usage: dem_errors.sh MESOPART_BINARY SOURCE_DIR.
 #
-# Known today: the writers open (and truncate) their files when the input is built, so a run
-# stopped by a set-up check leaves thermo.csv (and granular.csv ...) holding only a header, and
-# wipes a previous run's files in the same directory. Those are reported as "note:" lines;
-# set DEM_ERRORS_STRICT=1 to make them failures once the writers open lazily.
+# The writers create their files at their first write, so a run stopped by a set-up check
+# leaves no header-only files behind and does not touch an earlier run's files in the same
+# directory; either would fail this test (DEM_ERRORS_STRICT=0 reports them as notes instead).
 set -uo pipefail
 bin="$(cd "$(dirname "$1")" && pwd)/$(basename "$1")"
 work="$(mktemp -d)"; trap 'rm -rf "$work"' EXIT
 cd "$work"
 fail=0
-strict="${DEM_ERRORS_STRICT:-0}"
+strict="${DEM_ERRORS_STRICT:-1}"
 
 # 20 grains above a frozen sheet, under gravity, with a lid; Hertz-Mindlin with friction.
 # Reduced units: the Rayleigh time is 0.0119596, so dt <= 0.00239 passes the set-up check.

@@ -173,6 +173,10 @@ TEST(ConfigBuild, MixtureOnALattice) {
   EXPECT_EQ(config.checkpoint.every, 500u);
   EXPECT_EQ(config.checkpoint.path,
             (fs::path(config.output_directory) / "ck_{step}.bin").lexically_normal().string());
+  // Created at the first write (a failed set-up must not truncate an earlier run's file).
+  EXPECT_FALSE(fs::exists(fs::path(config.output_directory) / "th.csv"));
+  config.simulation->run(1);
+  for (const auto& o : config.simulation->observers()) o->finish(*config.simulation);
   EXPECT_TRUE(fs::exists(fs::path(config.output_directory) / "th.csv"));
 }
 
@@ -499,5 +503,7 @@ TEST(ConfigBuild, FromAFileOnDisk) {
   EXPECT_EQ(config.input_path, path);
   EXPECT_EQ(config.simulation->system().particles.n_local(), 27u);
   EXPECT_TRUE(fs::is_directory(dir + "/out"));
-  EXPECT_TRUE(fs::exists(dir + "/out/thermo.csv"));
+  // Output files are created at their first write, not at build time: a run whose set-up
+  // check fails leaves the files of an earlier run in the same directory untouched.
+  EXPECT_FALSE(fs::exists(dir + "/out/thermo.csv"));
 }

@@ -6,13 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <numbers>
 #include <filesystem>
 #include <fstream>
+#include <numbers>
 #include <regex>
 #include <sstream>
-#include <vector>
 #include <string>
+#include <vector>
 
 #include "config_test_util.hpp"
 #include "mesopart/simulation/simulation.hpp"
@@ -163,9 +163,7 @@ TEST(ConfigGranular, MinimalInputWithALidAndOutputsRuns) {
   options.output_directory = scratch_dir();
   RunConfig config = build_input(text, options);
   ASSERT_NO_THROW(config.simulation->setup());
-  config.simulation->run(10);
-  for (const auto& observer : config.simulation->observers())
-    observer->finish(*config.simulation);
+  config.simulation->run(10);  // run() flushes the writers at its end
   auto lines = [&](const std::string& file) {
     std::ifstream in(std::filesystem::path(options.output_directory) / file);
     std::vector<std::string> out;
@@ -201,7 +199,8 @@ TEST(ConfigGranular, MinimalInputWithALidAndOutputsRuns) {
   ASSERT_EQ(first.size(), 11u);
   EXPECT_EQ(first[0], "0");
   for (int k = 1; k < 5; ++k) EXPECT_EQ(std::stod(first[k]), 0.0) << k;
-  EXPECT_NEAR(std::stod(first[5]), 20 * (4.0 / 3.0) * std::numbers::pi * 0.125 / (5 * 5 * 10.5), 1e-9);
+  EXPECT_NEAR(std::stod(first[5]), 20 * (4.0 / 3.0) * std::numbers::pi * 0.125 / (5 * 5 * 10.5),
+              1e-9);
   EXPECT_EQ(std::stod(first[6]), 0.0);
   EXPECT_EQ(first[7], "20");
   EXPECT_EQ(first[8], "0");
@@ -224,9 +223,9 @@ TEST(ConfigGranular, PoissonRatioMustLieInMinusOneToOneHalf) {
     const std::string text = with("poisson = 0.3", "poisson = " + value);
     const Error e = caught([&] { build_input(text); });
     EXPECT_EQ(e.where(), at_line(text, "poisson = " + value, "granular.material[0].poisson"));
-    EXPECT_EQ(e.message(), "granular.material[0].poisson = " +
-                               std::string(value == "-1.0" ? "-1" : value) +
-                               " is out of range: must be in (-1, 0.5)");
+    EXPECT_EQ(e.message(),
+              "granular.material[0].poisson = " + std::string(value == "-1.0" ? "-1" : value) +
+                  " is out of range: must be in (-1, 0.5)");
   }
   EXPECT_NO_THROW(build_input(with("poisson = 0.3", "poisson = 0.49")));
   EXPECT_NO_THROW(build_input(with("poisson = 0.3", "poisson = -0.5")));
@@ -237,9 +236,9 @@ TEST(ConfigGranular, YoungsModulusMustBePositive) {
     const std::string text = with("young = 1.0e5", "young = " + value);
     const Error e = caught([&] { build_input(text); });
     EXPECT_EQ(e.where(), at_line(text, "young = " + value, "granular.material[0].young"));
-    EXPECT_EQ(e.message(), "granular.material[0].young = " +
-                               std::string(value == "0.0" ? "0" : "-3000000000") +
-                               " is out of range: must be > 0");
+    EXPECT_EQ(e.message(),
+              "granular.material[0].young = " + std::string(value == "0.0" ? "0" : "-3000000000") +
+                  " is out of range: must be > 0");
   }
 }
 
@@ -254,11 +253,11 @@ TEST(ConfigGranular, RestitutionMustLieInZeroToOne) {
   for (const std::string value : {"0.0", "1.5"}) {
     const std::string text = with("restitution = 0.5", "restitution = " + value);
     const Error e = caught([&] { build_input(text); });
-    EXPECT_EQ(e.where(), at_line(text, "restitution = " + value,
-                                 "granular.material[0].restitution"));
-    EXPECT_EQ(e.message(), "granular.material[0].restitution = " +
-                               std::string(value == "0.0" ? "0" : "1.5") +
-                               " is out of range: must be in (0, 1]");
+    EXPECT_EQ(e.where(),
+              at_line(text, "restitution = " + value, "granular.material[0].restitution"));
+    EXPECT_EQ(e.message(),
+              "granular.material[0].restitution = " + std::string(value == "0.0" ? "0" : "1.5") +
+                  " is out of range: must be in (0, 1]");
   }
   EXPECT_NO_THROW(build_input(with("restitution = 0.5", "restitution = 1.0")));
 }
@@ -291,8 +290,8 @@ TEST(ConfigGranular, ASpeciesMayHaveOnlyOneMaterial) {
                                 "[[granular.material]]\nspecies = \"base\"\nyoung = 2.0e5\n\n"
                                 "[integrator]");
   const Error e = caught([&] { build_input(text); });
-  EXPECT_EQ(e.where(), at_line(text, "species = \"base\"\nyoung = 2.0e5",
-                               "granular.material[1].species"));
+  EXPECT_EQ(e.where(),
+            at_line(text, "species = \"base\"\nyoung = 2.0e5", "granular.material[1].species"));
   EXPECT_EQ(e.message(),
             "species 'base' has a second [[granular.material]] (the first at " +
                 at_line(text, "species = [\"grain\", \"base\"]", "granular.material[0].species") +
@@ -310,8 +309,9 @@ TEST(ConfigGranular, HookeNeedsKnAndHertzRefusesIt) {
     const std::string text = with("normal = \"hertz\"", "normal = \"hertz\"\nkn = 1.0e4");
     const Error e = caught([&] { build_input(text); });
     EXPECT_EQ(e.where(), at_line(text, "kn = 1.0e4", "granular.kn"));
-    EXPECT_EQ(e.message(), "'granular.kn' is not allowed here: the Hertz laws take their "
-                           "stiffness from young and poisson");
+    EXPECT_EQ(e.message(),
+              "'granular.kn' is not allowed here: the Hertz laws take their "
+              "stiffness from young and poisson");
   }
 }
 
@@ -326,16 +326,16 @@ TEST(ConfigGranular, WallNeedsAGranularTable) {
 }
 
 TEST(ConfigGranular, WallNormalMayNotBeZero) {
-  const std::string text = kGrains + with("normal = [0.0, 0.0, -1.0]", "normal = [0.0, 0.0, 0.0]",
-                                          kLid);
+  const std::string text =
+      kGrains + with("normal = [0.0, 0.0, -1.0]", "normal = [0.0, 0.0, 0.0]", kLid);
   const Error e = caught([&] { build_input(text); });
   EXPECT_EQ(e.where(), at_line(text, "normal = [0.0, 0.0, 0.0]", "wall[0].normal"));
   EXPECT_EQ(e.message(), "wall[0].normal is the zero vector");
 }
 
 TEST(ConfigGranular, WallMaterialIsCheckedLikeAParticleMaterial) {
-  const std::string text = kGrains + with("young = 1.0e5", "young = 1.0e5\nmu_s = 0.2\nmu_k = 0.3",
-                                          kLid);
+  const std::string text =
+      kGrains + with("young = 1.0e5", "young = 1.0e5\nmu_s = 0.2\nmu_k = 0.3", kLid);
   const Error e = caught([&] { build_input(text); });
   EXPECT_EQ(e.where(), at_line(text, "mu_k = 0.3", "wall[0].mu_k"));
   EXPECT_EQ(e.message(), "wall[0].mu_k = 0.3 exceeds mu_s = 0.2");
@@ -463,8 +463,8 @@ TEST(ConfigGranular, MoveVelocityOnlyForAFrozenSpecies) {
   const Error s = caught([&] { build_input(start); });
   EXPECT_EQ(s.where(), at_line(start, "move_start", "species[0].move_start"));
   // On the frozen species both are accepted, and the sheet then moves.
-  RunConfig config = build_input(
-      with("frozen = true\n", "frozen = true\nmove_velocity = [0.0, 0.0, 0.5]\nmove_start = 0.0\n"));
+  RunConfig config = build_input(with(
+      "frozen = true\n", "frozen = true\nmove_velocity = [0.0, 0.0, 0.5]\nmove_start = 0.0\n"));
   config.simulation->setup();
   config.simulation->run(4);
   const ParticleData& p = config.simulation->system().particles;
@@ -495,8 +495,8 @@ TEST(ConfigGranular, RegionHiMustExceedRegionLo) {
 
 TEST(ConfigGranular, InsertionThatCannotFitSaysHowManyItPlaced) {
   std::string text = with("count = 20", "count = 500");
-  text = with("region_hi = [5.0, 5.0, 9.5]", "region_hi = [5.0, 5.0, 9.5]\nmax_attempts = 200",
-              text);
+  text =
+      with("region_hi = [5.0, 5.0, 9.5]", "region_hi = [5.0, 5.0, 9.5]\nmax_attempts = 200", text);
   const Error e = caught([&] { build_input(text); });
   EXPECT_EQ(e.where(), at_line(text, "source", "particles.source"));
   const std::regex placed(

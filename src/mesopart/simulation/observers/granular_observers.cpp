@@ -39,9 +39,10 @@ std::pair<double, double> granular_kinetic_energy(const Simulation& sim) {
 }
 
 WallWriter::WallWriter(std::string path, std::uint64_t every, bool append, const Walls& walls)
-    : Observer(every), walls_(&walls), out_(open_output(path, append)) {
-  if (!append) *out_ << "step,time,wall,position,fx,fy,fz,normal_force,stress,contacts\n";
-}
+    : Observer(every),
+      walls_(&walls),
+      out_(open_output(path, append,
+                       "step,time,wall,position,fx,fy,fz,normal_force,stress,contacts\n")) {}
 
 void WallWriter::observe(const Simulation& sim) {
   const System& s = sim.system();
@@ -68,9 +69,7 @@ SubstrateWriter::SubstrateWriter(std::string path, std::uint64_t every, bool app
     : Observer(every),
       species_(std::move(species)),
       gravity_(gravity),
-      out_(open_output(path, append)) {
-  if (!append) *out_ << "step,time,species,z_mean,fx,fy,fz,stress_z,gap,strain\n";
-}
+      out_(open_output(path, append, "step,time,species,z_mean,fx,fy,fz,stress_z,gap,strain\n")) {}
 
 void SubstrateWriter::observe(const Simulation& sim) {
   const System& s = sim.system();
@@ -122,14 +121,12 @@ GranularStatsWriter::GranularStatsWriter(std::string path, std::string histogram
       packing_(std::move(packing)),
       coordination_(std::move(coordination)),
       walls_(walls),
-      out_(open_output(path, append)) {
-  if (!append)
-    *out_ << "step,time,kinetic_energy,translational_ke,rotational_ke,packing_fraction,"
-             "mean_coordination,counted,contacts,mean_coordination_without_rattlers,rattlers\n";
-  if (!histogram_path.empty()) {
-    histogram_ = open_output(histogram_path, append);
-    if (!append) *histogram_ << "step,time,z,count\n";
-  }
+      out_(open_output(path, append,
+                       "step,time,kinetic_energy,translational_ke,rotational_ke,packing_fraction,"
+                       "mean_coordination,counted,contacts,mean_coordination_without_rattlers,"
+                       "rattlers\n")) {
+  if (!histogram_path.empty())
+    histogram_ = open_output(histogram_path, append, "step,time,z,count\n");
 }
 
 void GranularStatsWriter::observe(const Simulation& sim) {
@@ -165,15 +162,17 @@ void GranularStatsWriter::observe(const Simulation& sim) {
 }
 
 void GranularStatsWriter::finish(const Simulation&) {
-  out_->flush();
-  if (histogram_) histogram_->flush();
+  out_.flush();
+  histogram_.flush();
 }
 
 ContactWriter::ContactWriter(std::string path, std::uint64_t every, bool append,
                              const GranularPair* pair, const Walls* walls)
-    : Observer(every), pair_(pair), walls_(walls), out_(open_output(path, append)) {
-  if (!append) *out_ << "step,time,tag_i,partner,px,py,pz,nx,ny,nz,overlap,fn,ftx,fty,ftz\n";
-}
+    : Observer(every),
+      pair_(pair),
+      walls_(walls),
+      out_(open_output(path, append,
+                       "step,time,tag_i,partner,px,py,pz,nx,ny,nz,overlap,fn,ftx,fty,ftz\n")) {}
 
 void ContactWriter::observe(const Simulation& sim) {
   const System& s = sim.system();

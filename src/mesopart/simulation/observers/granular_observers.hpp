@@ -15,6 +15,7 @@
 #include "mesopart/analysis/packing.hpp"
 #include "mesopart/core/vec3.hpp"
 #include "mesopart/simulation/observer.hpp"
+#include "mesopart/simulation/observers/writers.hpp"
 
 namespace mesopart {
 
@@ -29,11 +30,11 @@ class WallWriter final : public Observer {
   WallWriter(std::string path, std::uint64_t every, bool append, const Walls& walls);
   std::string name() const override { return "walls"; }
   void observe(const Simulation& sim) override;
-  void finish(const Simulation&) override { out_->flush(); }
+  void finish(const Simulation&) override { out_.flush(); }
 
  private:
   const Walls* walls_;
-  std::unique_ptr<std::ofstream> out_;
+  OutputFile out_;
 };
 
 /// substrates.csv: step,time,species,z_mean,fx,fy,fz,stress_z,gap,strain — one row per frozen
@@ -47,14 +48,14 @@ class SubstrateWriter final : public Observer {
                   Vec3 gravity);
   std::string name() const override { return "substrates"; }
   void observe(const Simulation& sim) override;
-  void finish(const Simulation&) override { out_->flush(); }
+  void finish(const Simulation&) override { out_.flush(); }
   void save_state(ByteWriter& w) const override;
   void load_state(ByteReader& r) override;
 
  private:
   std::vector<int> species_;
   Vec3 gravity_;
-  std::unique_ptr<std::ofstream> out_;
+  OutputFile out_;
   std::optional<double> initial_gap_;
 };
 
@@ -79,7 +80,7 @@ class GranularStatsWriter final : public Observer {
   PackingOptions packing_;
   CoordinationOptions coordination_;
   const Walls* walls_;
-  std::unique_ptr<std::ofstream> out_, histogram_;
+  OutputFile out_, histogram_;
 };
 
 /// contacts.csv: step,time,tag_i,partner,px,py,pz,nx,ny,nz,overlap,fn,ftx,fty,ftz — every
@@ -90,12 +91,12 @@ class ContactWriter final : public Observer {
                 const Walls* walls);
   std::string name() const override { return "contacts"; }
   void observe(const Simulation& sim) override;
-  void finish(const Simulation&) override { out_->flush(); }
+  void finish(const Simulation&) override { out_.flush(); }
 
  private:
   const GranularPair* pair_;
   const Walls* walls_;
-  std::unique_ptr<std::ofstream> out_;
+  OutputFile out_;
 };
 
 /// Kinetic energy of translation and of rotation (I = 2/5 m r^2) of the non-frozen locals.

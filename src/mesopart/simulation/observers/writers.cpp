@@ -4,6 +4,7 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 
 #include "mesopart/core/error.hpp"
 #include "mesopart/io/checkpoint_file.hpp"
@@ -13,19 +14,46 @@
 
 namespace mesopart {
 
-std::unique_ptr<std::ofstream> open_output(const std::string& path, bool append) {
-  auto out = std::make_unique<std::ofstream>(
-      path, append ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc);
-  if (!*out)
-    throw Error(fmt::format("cannot open '{}' for writing: {}", path, std::strerror(errno)),
-                "output", "check that the directory exists and is writable");
-  return out;
+OutputFile::OutputFile(std::string path, bool append, std::string header)
+    : path_(std::move(path)), append_(append), header_(std::move(header)) {
+  // Can it be written? Appending creates nothing new in an existing file and truncates
+  // nothing; a file that did not exist is removed again so a failed set-up leaves no trace.
+  const bool existed = std::filesystem::exists(path_);
+  {
+    std::ofstream probe(path_, std::ios::out | std::ios::app);
+    if (!probe)
+      throw Error(fmt::format("cannot open '{}' for writing: {}", path_, std::strerror(errno)),
+                  "output", "check that the directory exists and is writable");
+  }
+  if (!existed) {
+    std::error_code ignored;
+    std::filesystem::remove(path_, ignored);
+  }
+}
+
+std::ostream& OutputFile::operator*() {
+  if (!out_) {
+    out_ = std::make_unique<std::ofstream>(
+        path_, append_ ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc);
+    if (!*out_)
+      throw Error(fmt::format("cannot open '{}' for writing: {}", path_, std::strerror(errno)),
+                  "output", "check that the directory exists and is writable");
+    if (!append_ && !header_.empty()) *out_ << header_;
+  }
+  return *out_;
+}
+
+void OutputFile::flush() {
+  if (path_.empty()) return;
+  (**this).flush();  // at the end of a run: a file with no rows still gets its header
+}
+
+OutputFile open_output(const std::string& path, bool append, std::string header) {
+  return OutputFile(path, append, std::move(header));
 }
 
 ThermoWriter::ThermoWriter(std::string path, std::uint64_t every, bool append)
-    : Observer(every), path_(std::move(path)), out_(open_output(path_, append)) {
-  if (!append) *out_ << header() << '\n';
-}
+    : Observer(every), path_(std::move(path)), out_(open_output(path_, append, header() + '\n')) {}
 
 std::string ThermoWriter::header() {
   return "step,time,temperature,kinetic_energy,potential_energy,total_energy,pressure,pxx,pyy,"

@@ -10,9 +10,36 @@
 
 namespace mesopart {
 
-/// Opens `path` for writing, or for appending when `append` (a resumed run); throws a clear
-/// Error if it cannot.
-std::unique_ptr<std::ofstream> open_output(const std::string& path, bool append);
+/// An output file opened at its first write, not when the run is built: a run whose set-up
+/// check fails (a time step too large, walls that cross, overlaps) leaves every file of an
+/// earlier run in the same directory untouched. Construction checks that the file can be
+/// written (opening it for appending, which changes nothing), so a bad path still fails at
+/// once. On the first write it is truncated (or appended to, on a resume) and, unless
+/// appending, `header` goes first.
+class OutputFile {
+ public:
+  OutputFile() = default;
+  OutputFile(std::string path, bool append, std::string header = {});
+  /// The stream, opened on first use; throws a clear Error if it cannot be.
+  std::ostream& operator*();
+  std::ostream* operator->() { return &**this; }
+  /// A file was configured (an empty OutputFile stands for "no such output").
+  explicit operator bool() const { return !path_.empty(); }
+  /// Opens the file if no row was written yet (so it exists, with its header), then flushes.
+  /// Observers call it from finish(), which runs only once a run has started.
+  void flush();
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+  bool append_ = false;
+  std::string header_;
+  std::unique_ptr<std::ofstream> out_;
+};
+
+/// An OutputFile for `path` (appending when `append`, a resumed run), with `header` written
+/// first on a fresh file; throws a clear Error now if the path cannot be written.
+OutputFile open_output(const std::string& path, bool append, std::string header = {});
 
 /// thermo CSV: step,time,temperature,kinetic_energy,potential_energy,total_energy,pressure,
 /// pxx,pyy,pzz,density,particle_steps_per_second.
@@ -23,12 +50,12 @@ class ThermoWriter final : public Observer {
   bool needs_energy() const override { return true; }
   bool needs_virial() const override { return true; }
   void observe(const Simulation& sim) override;
-  void finish(const Simulation&) override { out_->flush(); }
+  void finish(const Simulation&) override { out_.flush(); }
   static std::string header();
 
  private:
   std::string path_;
-  std::unique_ptr<std::ofstream> out_;
+  OutputFile out_;
 };
 
 class ExtxyzWriter final : public Observer {
@@ -36,10 +63,10 @@ class ExtxyzWriter final : public Observer {
   ExtxyzWriter(std::string path, std::uint64_t every, bool append);
   std::string name() const override { return "extxyz"; }
   void observe(const Simulation& sim) override;
-  void finish(const Simulation&) override { out_->flush(); }
+  void finish(const Simulation&) override { out_.flush(); }
 
  private:
-  std::unique_ptr<std::ofstream> out_;
+  OutputFile out_;
 };
 
 class LammpsDumpWriter final : public Observer {
@@ -47,10 +74,10 @@ class LammpsDumpWriter final : public Observer {
   LammpsDumpWriter(std::string path, std::uint64_t every, bool append);
   std::string name() const override { return "lammps_dump"; }
   void observe(const Simulation& sim) override;
-  void finish(const Simulation&) override { out_->flush(); }
+  void finish(const Simulation&) override { out_.flush(); }
 
  private:
-  std::unique_ptr<std::ofstream> out_;
+  OutputFile out_;
 };
 
 /// Writes the whole state atomically (temp file + rename) to `path`, replacing the last one;
