@@ -90,6 +90,7 @@ Bed pour(double mu) {
   co.exclude_partner_species = {false, true};
   const CoordinationResult all = coordination(sys.particles, sys.box, co);
   co.exclude_partner_species = {false, false};
+  co.never_rattler_species = {false, true};
   co.remove_rattlers = true;
   co.rattler_threshold = mu > 0 ? 2 : 3;
   const CoordinationResult held = coordination(sys.particles, sys.box, co);

@@ -180,8 +180,14 @@ CoordinationResult coordination(const ParticleData& p, const Box& box,
     // too. Each particle is pushed once, when its count first drops below the threshold; the
     // surviving set (the k-core) does not depend on the order.
     std::vector<std::uint32_t> pending;
+    // Members of a never_rattler species are never pushed (a substrate holds grains up).
+    std::vector<char> fixed(m, 0);
+    if (!opt.never_rattler_species.empty())
+      for (std::size_t a = 0; a < m; ++a)
+        fixed[a] = species_flag(opt.never_rattler_species, p.species[member[a]]) ? 1 : 0;
     for (std::size_t a = 0; a < m; ++a)
-      if (z[a] < opt.rattler_threshold) pending.push_back(static_cast<std::uint32_t>(a));
+      if (!fixed[a] && z[a] < opt.rattler_threshold)
+        pending.push_back(static_cast<std::uint32_t>(a));
     while (!pending.empty()) {
       const std::uint32_t a = pending.back();
       pending.pop_back();
@@ -189,7 +195,7 @@ CoordinationResult coordination(const ParticleData& p, const Box& box,
       for (std::uint32_t k = offsets[a]; k < offsets[a + 1]; ++k) {
         const std::uint32_t b = partners[k];
         if (!alive[b]) continue;
-        if (z[b]-- == opt.rattler_threshold) pending.push_back(b);
+        if (z[b]-- == opt.rattler_threshold && !fixed[b]) pending.push_back(b);
       }
     }
   }

@@ -38,6 +38,9 @@ struct CoordinationOptions {
   /// Counts |r_ij| < r_i + r_j + contact_tolerance (a small positive value catches touching
   /// spheres whose distance is rounded up; a negative one counts only overlaps deeper than it).
   double contact_tolerance = 0.0;
+  /// Species that are never rattlers (a frozen substrate: it holds grains up however few
+  /// contacts its spheres have). Empty: none.
+  std::vector<bool> never_rattler_species;
   /// Contacts this analysis cannot see (walls, bodies), one entry per local particle, added to
   /// its count before the rattler test and in the result. Empty: none.
   std::vector<int> extra_contacts;

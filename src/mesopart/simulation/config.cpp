@@ -992,6 +992,14 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
 
   std::unique_ptr<Integrator> integrator =
       read_barostat(root, system, read_integrator(root, system, dpd));
+  if (granular.any() && integrator->name() != "nve_sphere") {
+    const TomlTable it = root.table("integrator");
+    it.fail("style",
+            fmt::format("{} = \"{}\" does not turn the grains: a [granular] contact law needs "
+                        "style = \"nve_sphere\" (translation and rotation)",
+                        it.key_path("style"), integrator->name()),
+            "use style = \"nve_sphere\"");
+  }
 
   const TomlTable neighbor = root.table("neighbor");
   const double skin = neighbor.optional<double>("skin", 0.3, Range::positive());

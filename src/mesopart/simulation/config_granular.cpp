@@ -155,7 +155,7 @@ GranularParts read_granular(const TomlTable& root, const System& system,
   std::vector<WallSpec> specs;
   for (const TomlTable& w : walls) {
     WallSpec s;
-    s.name = w.optional<std::string>("name", fmt::format("wall{}", specs.size()));
+    s.name = w.optional<std::string>("name", "");  // empty: Walls names it "wall_<index>"
     s.point = w.required<Vec3>("point");
     s.normal = w.required<Vec3>("normal");
     if (norm2(s.normal) == 0.0)

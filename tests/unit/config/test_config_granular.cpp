@@ -180,7 +180,7 @@ TEST(ConfigGranular, MinimalInputWithALidAndOutputsRuns) {
   ASSERT_EQ(lid.size(), 10u);
   EXPECT_EQ(lid[0], "10");
   EXPECT_EQ(std::stod(lid[1]), 0.01);
-  EXPECT_EQ(lid[2], "0");
+  EXPECT_EQ(lid[2], "lid");  // the wall by its name
   EXPECT_EQ(std::stod(lid[3]), -10.0);
   for (int k = 4; k < 9; ++k) EXPECT_EQ(std::stod(lid[k]), 0.0) << k;
   EXPECT_EQ(lid[9], "0");

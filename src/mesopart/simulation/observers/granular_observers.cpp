@@ -58,7 +58,7 @@ void WallWriter::observe(const Simulation& sim) {
     } catch (const Error&) {
       // A wall that is not axis-aligned has no box cross-section: stress stays nan.
     }
-    *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time), k,
+    *out_ << fmt::format("{},{},{},{},{},{},{},{},{},{}\n", s.step, number(s.time), w.name,
                          number(dot(point, w.normal)), number(f.x), number(f.y), number(f.z),
                          number(normal_force), number(stress), walls_->contact_counts()[k]);
   }
@@ -141,6 +141,9 @@ void GranularStatsWriter::observe(const Simulation& sim) {
   // Support from a substrate or a wall keeps a grain from being a rattler.
   force_bearing.exclude_partner_species.assign(force_bearing.exclude_partner_species.size(),
                                                false);
+  force_bearing.never_rattler_species.assign(static_cast<std::size_t>(s.species.size()), false);
+  for (int k = 0; k < s.species.size(); ++k)
+    if (s.species[k].frozen) force_bearing.never_rattler_species[static_cast<std::size_t>(k)] = true;
   if (walls_) {
     const ParticleData& p = s.particles;
     std::unordered_map<std::int64_t, std::size_t> index;

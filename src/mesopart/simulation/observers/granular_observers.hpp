@@ -23,7 +23,7 @@ class GranularPair;
 class Walls;
 
 /// walls.csv: step,time,wall,position,fx,fy,fz,normal_force,stress,contacts — one row per
-/// wall. position = (current wall point) . n; F is the force ON the wall; normal_force =
+/// wall (wall = its name). position = (current wall point) . n; F is the force ON the wall; normal_force =
 /// -F . n (> 0 when the grains push on it); stress = normal_force / area (axis-aligned walls).
 class WallWriter final : public Observer {
  public:
