@@ -7,7 +7,8 @@
 // the substrate and the free surface; rattlers are grains with fewer than 3 (frictionless:
 // under gravity three supports hold a grain, so d + 1 = 4 would peel the stable surface layer
 // and cascade into the bulk) or 2 (frictional) contacts, removed iteratively, the substrate
-// counting as support. Measured: frictionless phi = 0.6406, <Z> = 6.09; mu = 0.5: 0.5876, 4.70.
+// counting as support (and never a rattler itself). Measured: frictionless phi = 0.6406,
+// <Z> = 6.09, no rattlers; mu = 0.5: 0.5876, 4.70.
 //
 // Reduced units: r = 0.5, m = 1, g = 1; E = 2.4e6 keeps the largest overlap under the bed's
 // weight below 1e-3 r. 320 grains in a 6 x 6 periodic base make a bed ~8 diameters tall.

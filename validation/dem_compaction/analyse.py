@@ -2,8 +2,8 @@
 """Stress-strain and contact numbers of the compaction samples (validation/dem_compaction/run.sh).
 
 Reads WORK/{s1,s2}/{substrates,granular,coordination_histogram}.csv and writes OUT/results.csv
-and OUT/compaction.png. "After settling" is the last sample before the lid starts to move
-(t = 0.02 s, move_start in the examples), "after compaction" the last sample of the run.
+and OUT/compaction.png. "After settling" is the last sample before the lid touches the bed
+(the first substrates.csv row with strain > 0), "after compaction" the last sample of the run.
 The stress is the lid's contact force over the box cross-section; the strain counts from the
 first sample at which the lid touches the bed. Usage: analyse.py WORK OUT
 """
@@ -17,7 +17,6 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-MOVE_START = 0.02
 SAMPLES = (("s1", "S1: all grains E = 30 MPa"), ("s2", "S2: half 30, half 90 MPa"))
 
 
@@ -29,10 +28,10 @@ def lid_rows(path):
     return t, strain, stress
 
 
-def histograms(path):
+def histograms(path, touch):
     h = np.genfromtxt(path, delimiter=",", names=True)
     times = np.unique(h["time"])
-    settled = times[times <= MOVE_START + 1e-12].max()
+    settled = times[times < touch].max()
     final = times.max()
     def at(t):
         sel = h["time"] == t
@@ -49,8 +48,9 @@ def main():
         touching = strain > 0
         axes[0].plot(100 * strain[touching], stress[touching] / 1e3, label=label)
         g = np.genfromtxt(os.path.join(work, name, "granular.csv"), delimiter=",", names=True)
+        touch = t[touching][0]
         t_set, (z_set, n_set), t_fin, (z_fin, n_fin) = histograms(
-            os.path.join(work, name, "coordination_histogram.csv"))
+            os.path.join(work, name, "coordination_histogram.csv"), touch)
         i_set = np.argmin(abs(g["time"] - t_set))
         width = 0.4
         axes[1 + k].bar(z_set - width / 2, n_set / n_set.sum(), width,
@@ -63,6 +63,8 @@ def main():
         axes[1 + k].legend(fontsize=8)
         results.append({
             "sample": name,
+            "t_settled": t_set,
+            "t_lid_touches": touch,
             "z_settled": g["mean_coordination"][i_set],
             "z_settled_without_rattlers": g["mean_coordination_without_rattlers"][i_set],
             "phi_settled": g["packing_fraction"][i_set],

@@ -3,8 +3,8 @@
 
 Reads WORK/{frictional,frictionless}/granular.csv (the [analysis.granular] output of
 examples/pour*.toml: a slab z = 0.2-0.45 mm inside the final bed), writes OUT/results.csv and
-OUT/pour.png. The settled values are the mean (and standard deviation) over the last quarter
-of the run. Usage: analyse.py WORK OUT
+OUT/pour.png. The settled values are the mean (and standard deviation) over the end
+of the run (the last 10%). Usage: analyse.py WORK OUT
 """
 import csv
 import os
@@ -38,7 +38,7 @@ def main():
     for name, style in (("frictionless", "-"), ("frictional", "--")):
         d = runs[name]
         t = d["time"]
-        late = t >= 0.75 * t[-1]
+        late = t >= 0.9 * t[-1]
         phi, z, zr = d["packing_fraction"], d["mean_coordination"], d[
             "mean_coordination_without_rattlers"]
         row = {
