@@ -386,3 +386,22 @@ TEST(DemContacts, ResumeWithContactHistoryIsExact) {
     EXPECT_EQ(a.omega[i], b.omega[i]) << "tag " << a.tag[i];
   }
 }
+
+// The set-up force evaluation (before step 1) reads the tangential springs but does not
+// stretch them: only time steps do, once each (LAMMPS's setup does the same). A contact
+// sliding at step 0 has no history after setup() and one step's worth after one step.
+TEST(DemContacts, SetupDoesNotAdvanceTangentialHistory) {
+  System s = empty_system(10.0, false);
+  const double overlap = 1e-3;
+  s.particles.add({5.0 - kRadius + overlap / 2, 5, 5}, {0, 0.01, 0}, kMass, kRadius, 0, 1);
+  s.particles.add({5.0 + kRadius - overlap / 2, 5, 5}, {0, -0.01, 0}, kMass, kRadius, 0, 2);
+  const double dt = 1e-4;
+  Rig rig = make_rig(std::move(s), settings(NormalModel::hertz, TangentialModel::mindlin),
+                     material(0.5, 0.5), dt);
+  EXPECT_EQ(rig.pair->history().n_active(), 0u);  // make_rig ran setup()
+  rig.sim->run(1, false);
+  ASSERT_EQ(rig.pair->history().n_active(), 1u);
+  const Vec3 xi = rig.pair->history().find(1, 2);
+  // One step of the relative tangential speed 0.02 (less the small change within the step).
+  EXPECT_NEAR(norm(xi), 0.02 * dt, 0.02 * dt * 0.01);
+}

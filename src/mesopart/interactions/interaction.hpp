@@ -16,6 +16,10 @@ namespace mesopart {
 struct ForceFlags {
   bool energy = false;
   bool virial = false;
+  /// A step of the dynamics: contact histories (tangential springs) advance by one dt. False
+  /// for evaluations outside the stepping (the set-up evaluation before step 1, minimisation,
+  /// analyses): they read the histories and leave them as they are.
+  bool advance_history = true;
 };
 
 /// Energy and virial W = sum over pairs r_ij (x) f_ij (the potential part of the pressure

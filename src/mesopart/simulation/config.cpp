@@ -1067,12 +1067,12 @@ MinimizeReport minimize_before_run(RunConfig& config) {
   sim.set_max_kick_fraction(HUGE_VAL);
   sim.setup();
   sim.set_max_kick_fraction(kick_fraction);
-  report.initial_energy = sim.compute_forces({true, false}).energy;
+  report.initial_energy = sim.compute_forces({true, false, false}).energy;
   report.initial_max_force = max_force(sim.system().particles);
   report.fire = minimize_fire(
       sim.system(),
       [&](System&) {
-        return sim.compute_forces({true, false}).energy;
+        return sim.compute_forces({true, false, false}).energy;
       },
       config.minimize.fire);
   System& system = sim.system();

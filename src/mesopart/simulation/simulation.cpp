@@ -117,7 +117,10 @@ void Simulation::setup() {
     resumed_ = false;
     return;
   }
-  compute_forces(flags_for_step(system_.step));
+  // Not a step: contact histories are read, not advanced (LAMMPS's setup does the same).
+  ForceFlags flags = flags_for_step(system_.step);
+  flags.advance_history = false;
+  compute_forces(flags);
   check_kicks();
 }
 

@@ -105,6 +105,7 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   const std::uint32_t* nbr = list.flat().data();
   const double dt = system.dt;
   const bool want_energy = flags.energy;
+  const bool advance = flags.advance_history;
   const bool want_tally = flags.energy || flags.virial;
 
   // The contact of row particle i (its values passed in) with j, entry k. False, with the
@@ -119,9 +120,10 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
     const int sj = species[j];
     const bool frozen_j = frozen[sj] != 0;
     if (!(r2 < rsum * rsum) || r2 == 0.0 || (frozen_i && frozen_j)) {
-      history[k] = Vec3{};
-      fn_out[k] = 0.0;
-      ft_out[k] = Vec3{};
+      // Most listed pairs do not touch: write only a history that is not zero already (a
+      // store to every entry would dirty every cache line of the history each step).
+      // last_fn_/last_ft_ are read only where contacts() finds an overlap again.
+      if (advance && !(history[k] == Vec3{})) history[k] = Vec3{};
       return false;
     }
     const double r = std::sqrt(r2);
@@ -136,9 +138,10 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
     const Vec3 v_rel = vel_i - v[j] - cross(spin_i * out.lever_i + omega[j] * out.lever_j, n);
     state.v_n = dot(v_rel, n);
     state.v_t = v_rel - n * state.v_n;
-    Vec3& xi = history[k];
+    Vec3 xi = history[k];
     const ContactPairConstants& c = row[sj];
     const ContactForce cf = contact_force(s, c, state, n, xi, dt);
+    if (advance) history[k] = xi;
     out.force = n * cf.f_n + cf.f_t;
     out.n_cross_ft = cross(n, cf.f_t);
     fn_out[k] = cf.f_n;

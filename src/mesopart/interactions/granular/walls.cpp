@@ -292,7 +292,9 @@ void Walls::compute(System& system, const NeighborList&, const ForceFlags& flags
         state.m_star = p.mass[i];
         state.v_n = dot(v_rel, normal);
         state.v_t = v_rel - normal * state.v_n;
-        const ContactForce cf = contact_force(settings_, c, state, normal, history, dt);
+        Vec3 xi_step = history;
+        const ContactForce cf = contact_force(settings_, c, state, normal, xi_step, dt);
+        if (flags.advance_history) history = xi_step;
         const Vec3 force = normal * cf.f_n + cf.f_t;
         fi += force;
         ti += cross(arm, force);
