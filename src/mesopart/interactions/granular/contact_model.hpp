@@ -78,6 +78,7 @@ struct ContactPairConstants {
   double mu_s = 0.0, mu_k = 0.0;
   double hkk_a = 0.0;
   double restitution = 1.0;
+  double sqrt_mindlin_kt_over_hertz_kn = 0.0;  ///< sqrt(4 G* / E*)
 };
 
 /// Pair values by the standard rules: E*, G* as above; e, mu_s, mu_k, A by arithmetic mean
@@ -95,6 +96,7 @@ inline ContactPairConstants combine_materials(const GranularMaterial& a, const G
   c.mu_s = 0.5 * (a.mu_s + b.mu_s);
   c.mu_k = 0.5 * (a.mu_k + b.mu_k);
   c.hkk_a = 0.5 * (a.hkk_a + b.hkk_a);
+  c.sqrt_mindlin_kt_over_hertz_kn = std::sqrt(4.0 * c.g_star / c.e_star);
   return c;
 }
 
@@ -121,28 +123,40 @@ struct ContactForce {
   bool sliding = false;
 };
 
-/// Normal force and the normal stiffness d f_n / d delta's elastic part (for the linear
-/// tangential law), without the tangential part.
-inline double normal_force(const ContactSettings& s, const ContactPairConstants& c,
-                           const ContactState& k, double* stiffness = nullptr) {
+/// What normal_force() computed on the way that the tangential law reuses.
+struct NormalTerms {
+  double stiffness = 0.0;  ///< elastic d f_n / d delta (hooke k_n; Hertz S_n = 2 E* a)
+  double root = 0.0;       ///< a = sqrt(R* delta), the contact radius (Hertz laws; 0 for hooke)
+  double sqrt_k_m = 0.0;   ///< sqrt(stiffness m*), the damping scale (0 for hkk)
+};
+
+/// Normal force, and (when `terms` is given) the quantities the tangential law shares.
+/// Always inlined: it sits in the innermost pair loop, and as a call it cost more than the
+/// arithmetic (bench_granular BM_GranularCompute).
+[[gnu::always_inline]] inline double normal_force(const ContactSettings& s,
+                                                  const ContactPairConstants& c,
+                                                  const ContactState& k,
+                                                  NormalTerms* terms = nullptr) {
   const double delta = k.overlap;
-  double f = 0.0, kn = 0.0;
+  double f = 0.0, kn = 0.0, root = 0.0, sqrt_k_m = 0.0;
   switch (s.normal) {
     case NormalModel::hooke: {
       kn = s.kn;
-      const double gamma = 2.0 * c.zeta * std::sqrt(s.kn * k.m_star);
+      sqrt_k_m = std::sqrt(s.kn * k.m_star);
+      const double gamma = 2.0 * c.zeta * sqrt_k_m;
       f = s.kn * delta - gamma * k.v_n;
       break;
     }
     case NormalModel::hertz: {
-      const double root = std::sqrt(k.r_star * delta);
+      root = std::sqrt(k.r_star * delta);
       kn = 2.0 * c.e_star * root;  // S_n = d f / d delta of (4/3) E* sqrt(R) delta^1.5
-      const double gamma = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(kn * k.m_star);
+      sqrt_k_m = std::sqrt(kn * k.m_star);
+      const double gamma = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt_k_m;
       f = (4.0 / 3.0) * c.e_star * root * delta - gamma * k.v_n;
       break;
     }
     case NormalModel::hkk: {
-      const double root = std::sqrt(k.r_star * delta);
+      root = std::sqrt(k.r_star * delta);
       kn = 2.0 * c.e_star * root;
       // (4/3) E* sqrt(R*) (delta^1.5 + 1.5 A sqrt(delta) d delta/dt), d delta/dt = -v_n
       f = (4.0 / 3.0) * c.e_star * root * (delta - 1.5 * c.hkk_a * k.v_n);
@@ -150,17 +164,20 @@ inline double normal_force(const ContactSettings& s, const ContactPairConstants&
     }
   }
   if (s.limit_damping && f < 0.0) f = 0.0;
-  if (stiffness) *stiffness = kn;
+  if (terms) *terms = {kn, root, sqrt_k_m};
   return f;
 }
 
 /// The full contact force. `xi` is the tangential history: on entry the value after the last
 /// step (any orientation), on exit the updated one. dt is the time step.
-inline ContactForce contact_force(const ContactSettings& s, const ContactPairConstants& c,
-                                  const ContactState& k, const Vec3& n, Vec3& xi, double dt) {
+[[gnu::always_inline]] inline ContactForce contact_force(const ContactSettings& s,
+                                                         const ContactPairConstants& c,
+                                                         const ContactState& k, const Vec3& n,
+                                                         Vec3& xi, double dt) {
   ContactForce out;
-  double kn = 0.0;
-  out.f_n = normal_force(s, c, k, &kn);
+  NormalTerms nt;
+  out.f_n = normal_force(s, c, k, &nt);
+  const double kn = nt.stiffness;
   if (s.tangential == TangentialModel::none) {
     xi = {};
     return out;
@@ -175,19 +192,26 @@ inline ContactForce contact_force(const ContactSettings& s, const ContactPairCon
   }
   xi += k.v_t * dt;
 
+  // sqrt(k_t m*) = sqrt(k_n m*) sqrt(k_t / k_n): the ratio is a constant of the law (mindlin
+  // on Hertz: 8 G* a / (2 E* a) = 4 G*/E*), so the damping costs no square root of its own.
   double kt = 0.0, gamma_t = 0.0;
   if (s.tangential == TangentialModel::mindlin) {
-    kt = 8.0 * c.g_star * std::sqrt(k.r_star * k.overlap);
-    if (s.tangential_damping && s.normal != NormalModel::hkk)
-      gamma_t = s.normal == NormalModel::hooke
-                    ? 2.0 * c.zeta * std::sqrt(kt * k.m_star)
-                    : -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(kt * k.m_star);
+    const double a = s.normal == NormalModel::hooke ? std::sqrt(k.r_star * k.overlap) : nt.root;
+    kt = 8.0 * c.g_star * a;
+    if (s.tangential_damping && s.normal != NormalModel::hkk) {
+      const double sqrt_kt_m = s.normal == NormalModel::hooke
+                                   ? std::sqrt(kt * k.m_star)
+                                   : nt.sqrt_k_m * c.sqrt_mindlin_kt_over_hertz_kn;
+      gamma_t = s.normal == NormalModel::hooke ? 2.0 * c.zeta * sqrt_kt_m
+                                               : -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt_kt_m;
+    }
   } else {  // linear
     kt = s.kt_over_kn * kn;
-    if (s.tangential_damping && s.normal != NormalModel::hkk)
-      gamma_t = s.normal == NormalModel::hooke
-                    ? 2.0 * c.zeta * std::sqrt(kt * k.m_star)
-                    : -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(kt * k.m_star);
+    if (s.tangential_damping && s.normal != NormalModel::hkk) {
+      const double sqrt_kt_m = nt.sqrt_k_m * std::sqrt(s.kt_over_kn);
+      gamma_t = s.normal == NormalModel::hooke ? 2.0 * c.zeta * sqrt_kt_m
+                                               : -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt_kt_m;
+    }
   }
   Vec3 ft = xi * (-kt) - k.v_t * gamma_t;
   const double ft_norm = norm(ft);
