@@ -10,5 +10,6 @@ using Command = std::function<int()>;
 
 Command add_run_command(CLI::App& app);
 Command add_analyze_command(CLI::App& app);
+Command add_shape_command(CLI::App& app);
 
 }  // namespace mesopart::cli

@@ -1,4 +1,5 @@
 // mesopart: the command line. `mesopart run FILE`, `mesopart analyze rdf|msd TRAJ`,
+// `mesopart shape cube|rod|sphere|file`,
 // `--help` on each, `--version`. Library errors arrive as mesopart::Error and are printed as
 // one clear message (where: what, then the hint); the exit code is 1 for those, 2 for usage.
 #include <fmt/format.h>
@@ -16,6 +17,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   const auto run = mesopart::cli::add_run_command(app);
   const auto analyze = mesopart::cli::add_analyze_command(app);
+  const auto shape = mesopart::cli::add_shape_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -24,6 +26,7 @@ int main(int argc, char** argv) {
   try {
     if (app.got_subcommand("run")) return run();
     if (app.got_subcommand("analyze")) return analyze();
+    if (app.got_subcommand("shape")) return shape();
   } catch (const mesopart::Error& e) {
     fmt::print(stderr, "mesopart: error: {}\n", e.what());
     return 1;
