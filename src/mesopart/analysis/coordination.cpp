@@ -16,22 +16,6 @@ namespace mesopart {
 
 namespace {
 
-// The distinct neighbour coordinates of cell coordinate c along one axis of n cells: wrapped on
-// a periodic axis (fewer than 3 when n < 3), stopped at the edges on a bounded one.
-int axis_neighbours(int c, int n, bool periodic, std::array<int, 3>& out) {
-  int count = 0;
-  for (int offset = -1; offset <= 1; ++offset) {
-    int k = c + offset;
-    if (periodic) {
-      k = (k + n) % n;
-    } else if (k < 0 || k >= n) {
-      continue;
-    }
-    if (std::find(out.begin(), out.begin() + count, k) == out.begin() + count) out[count++] = k;
-  }
-  return count;
-}
-
 bool species_flag(const std::vector<bool>& flags, int s) {
   return flags[static_cast<std::size_t>(s)];
 }

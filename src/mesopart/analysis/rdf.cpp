@@ -25,23 +25,6 @@ double shell_volume(double r_lo, double r_hi) {
   return 4.0 / 3.0 * std::numbers::pi * (r_hi * r_hi * r_hi - r_lo * r_lo * r_lo);
 }
 
-// The distinct neighbour coordinates of cell coordinate c along one axis of n cells: on a
-// periodic axis they wrap (and collapse to fewer than 3 when n < 3), on a bounded one they stop
-// at the edges.
-int axis_neighbours(int c, int n, bool periodic, std::array<int, 3>& out) {
-  int count = 0;
-  for (int offset = -1; offset <= 1; ++offset) {
-    int k = c + offset;
-    if (periodic) {
-      k = (k + n) % n;
-    } else if (k < 0 || k >= n) {
-      continue;
-    }
-    if (std::find(out.begin(), out.begin() + count, k) == out.begin() + count) out[count++] = k;
-  }
-  return count;
-}
-
 }  // namespace
 
 RdfAccumulator::RdfAccumulator(double r_max, int n_bins, int n_species,

@@ -7,6 +7,7 @@
 
 #include "mesopart/core/deterministic_sum.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/interactions/row_sums.hpp"
 
 namespace mesopart {
 
@@ -140,12 +141,13 @@ void DpdThermostat::compute_impl(System& system, const NeighborList& list, const
     return true;
   };
 
-  const bool want_tally = flags.virial || (kConservative && flags.energy);
+  // D + R have no energy: without F^C an energy request needs no tally at all.
+  ForceFlags wanted = flags;
+  if (!kConservative) wanted.energy = false;
   if (half) {
     // Newton's third law: each pair once, added to i and subtracted from j; the phased layer
     // schedule keeps the writes to j race-free and their order fixed for any thread count.
-    std::vector<ForceTally> layer_tally(want_tally ? list.n_layers() : 0);
-    auto row = [&](std::size_t i, auto with_tally, ForceTally* t) {
+    sum_half_list_rows(list, wanted, tally, [&](std::size_t i, auto with_tally, ForceTally* t) {
       const Vec3 xi = x[i], vi = v[i];
       const PairConstants* row_params = table + species[i] * ns;
       Vec3 fi{}, d, fij;
@@ -161,26 +163,13 @@ void DpdThermostat::compute_impl(System& system, const NeighborList& list, const
         }
       }
       f[i] += fi;
-    };
-    if (!want_tally) {
-      for_each_row_in_phases(
-          list, [&](std::size_t i, std::size_t) { row(i, std::false_type{}, nullptr); });
-      return;
-    }
-    for_each_row_in_phases(list, [&](std::size_t i, std::size_t layer) {
-      row(i, std::true_type{}, &layer_tally[layer]);
     });
-    for (const ForceTally& t : layer_tally) {
-      if (flags.energy) tally.energy += t.energy;
-      if (flags.virial) tally.virial += t.virial;
-    }
     return;
   }
 
   // Full list: every pair appears in both rows; each row sums only its own force, in list
   // order, and the pair's theta is the same from both sides (keyed by the sorted tags).
-  const std::size_t n = p.n_local();
-  auto full_row = [&](std::size_t i, ForceTally* t) {
+  sum_full_list_rows(p.n_local(), wanted, tally, [&](std::size_t i, ForceTally* t) {
     const Vec3 xi = x[i], vi = v[i];
     const PairConstants* row_params = table + species[i] * ns;
     Vec3 fi{}, d, fij;
@@ -194,19 +183,7 @@ void DpdThermostat::compute_impl(System& system, const NeighborList& list, const
       }
     }
     f[i] += fi;
-  };
-  if (!want_tally) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
-    for (std::size_t i = 0; i < n; ++i) full_row(i, nullptr);
-    return;
-  }
-  const ForceTally t = block_sum<ForceTally>(n, [&](std::size_t i) {
-    ForceTally local;
-    full_row(i, &local);
-    return local;
   });
-  if (flags.energy) tally.energy += t.energy;
-  if (flags.virial) tally.virial += t.virial;
 }
 
 }  // namespace mesopart

@@ -14,6 +14,7 @@
 
 #include "mesopart/core/deterministic_sum.hpp"
 #include "mesopart/interactions/interaction.hpp"
+#include "mesopart/interactions/row_sums.hpp"
 
 namespace mesopart {
 
@@ -127,10 +128,7 @@ class PairInteraction final : public Interaction {
     Vec3* f = p.f.data();
     const auto& offsets = list.offsets();
     const std::uint32_t* nbr = list.flat().data();
-    const bool want_tally = flags.energy || flags.virial;
-    std::vector<ForceTally> layer_tally(want_tally ? list.n_layers() : 0);
-
-    auto row = [&](std::size_t i, auto with_tally, ForceTally* t) {
+    sum_half_list_rows(list, flags, tally, [&](std::size_t i, auto with_tally, ForceTally* t) {
       const Vec3 xi = x[i];
       const Params* row_params = table + species[i] * ns;
       Vec3 fi{};
@@ -149,17 +147,7 @@ class PairInteraction final : public Interaction {
         }
       }
       f[i] += fi;
-    };
-    if (!want_tally) {
-      for_each_row_in_phases(list, [&](std::size_t i, std::size_t) {
-        row(i, std::false_type{}, nullptr);
-      });
-      return;
-    }
-    for_each_row_in_phases(list, [&](std::size_t i, std::size_t layer) {
-      row(i, std::true_type{}, &layer_tally[layer]);
     });
-    for (const ForceTally& t : layer_tally) tally += t;
   }
 
   template <int Variant>

@@ -19,6 +19,26 @@
 
 namespace mesopart {
 
+/// The distinct neighbour coordinates of cell coordinate c along one axis of n cells (c - 1,
+/// c, c + 1): wrapped on a periodic axis (collapsing to fewer than 3 when n < 3), stopped at the
+/// edges on a bounded one. For analyses that walk a grid with margin 0 and the minimum image
+/// (RDF, coordination). Writes them to out and returns how many.
+inline int axis_neighbours(int c, int n, bool periodic, std::array<int, 3>& out) {
+  int count = 0;
+  for (int offset = -1; offset <= 1; ++offset) {
+    int k = c + offset;
+    if (periodic) {
+      k = (k + n) % n;
+    } else if (k < 0 || k >= n) {
+      continue;
+    }
+    bool seen = false;
+    for (int m = 0; m < count; ++m) seen = seen || out[static_cast<std::size_t>(m)] == k;
+    if (!seen) out[static_cast<std::size_t>(count++)] = k;
+  }
+  return count;
+}
+
 class CellGrid {
  public:
   /// Lays out the grid for `box` with cells of at least `min_cell` and a ghost margin `margin`

@@ -10,6 +10,7 @@
 
 #include "mesopart/core/deterministic_sum.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/interactions/row_sums.hpp"
 
 namespace mesopart {
 
@@ -106,7 +107,6 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   const double dt = system.dt;
   const bool want_energy = flags.energy;
   const bool advance = flags.advance_history;
-  const bool want_tally = flags.energy || flags.virial;
 
   // The contact of row particle i (its values passed in) with j, entry k. False, with the
   // history reset, when the spheres do not touch (or both are frozen).
@@ -170,8 +170,7 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   if (list.storage() == NeighborStorage::half) {
     // Newton's third law: each pair once, added to i and subtracted from j; the phased layer
     // schedule keeps the writes to j race-free and their order fixed for any thread count.
-    std::vector<ForceTally> layer_tally(want_tally ? list.n_layers() : 0);
-    auto row = [&](std::size_t i, ForceTally* t) {
+    sum_half_list_rows(list, flags, tally, [&](std::size_t i, auto, ForceTally* t) {
       const Vec3 pos_i = x[i], vel_i = v[i], spin_i = omega[i];
       const double ri = radius[i];
       const int si = species[i];
@@ -195,24 +194,13 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
       }
       f[i] += fi;
       torque[i] += ti;
-    };
-    if (!want_tally) {
-      for_each_row_in_phases(list, [&](std::size_t i, std::size_t) { row(i, nullptr); });
-      return;
-    }
-    for_each_row_in_phases(list,
-                           [&](std::size_t i, std::size_t layer) { row(i, &layer_tally[layer]); });
-    for (const ForceTally& t : layer_tally) {
-      if (flags.energy) tally.energy += t.energy;
-      if (flags.virial) tally.virial += t.virial;
-    }
+    });
     return;
   }
 
   // Full list: every pair appears in both rows, each with its own history; each row sums
   // only its own force and torque, in list order. Energy and virial are halved per row.
-  const std::size_t n = p.n_local();
-  auto full_row = [&](std::size_t i, ForceTally* t) {
+  sum_full_list_rows(p.n_local(), flags, tally, [&](std::size_t i, ForceTally* t) {
     const Vec3 pos_i = x[i], vel_i = v[i], spin_i = omega[i];
     const double ri = radius[i];
     const int si = species[i];
@@ -233,19 +221,7 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
     }
     f[i] += fi;
     torque[i] += ti;
-  };
-  if (!want_tally) {
-#pragma omp parallel for schedule(static) if (n >= kParallelMinimum)
-    for (std::size_t i = 0; i < n; ++i) full_row(i, nullptr);
-    return;
-  }
-  const ForceTally t = block_sum<ForceTally>(n, [&](std::size_t i) {
-    ForceTally local;
-    full_row(i, &local);
-    return local;
   });
-  if (flags.energy) tally.energy += t.energy;
-  if (flags.virial) tally.virial += t.virial;
 }
 
 std::vector<ContactRecord> GranularPair::contacts(const System& system,
