@@ -21,13 +21,14 @@
 // its pair sweep integrates the friction and noise almost exactly (the a = 0 gas is within
 // 0.5%), and what is left is the velocity-Verlet error of the stiff conservative force, which
 // S1 does not touch. The test checks what holds: the a = 0 gas within 1.5% (measured -1.0% to
-// +0.5% over four runs), the a = 25 fluid within 3%. Checked further (12 Dec 2026, CLI runs of
-// 50 time units, N = 1372, skin 0.8, seeds 1-4): S1 1.0111 +- 0.0008 (four means 1.0088-
-// 1.0124); moving the sweep to the end of the step (B A B O, T read after O) 1.0120 +- 0.0017;
-// the sweep between two half drifts (B A O A B, the Langevin "BAOAB" order) 0.9675 +- 0.0008.
-// So where T is read does not matter, and no reordering of one sweep reaches 1%. Plain NVE
-// (dpd_conservative alone) at dt = 0.05 drifts by +0.001 kT per bead per time unit against
-// none at dt = 0.025: the conservative force's discretisation is what is left (as Hafskjold,
+// +0.5% over four runs), the a = 25 fluid within 3%. Checked further (12 Dec 2026,
+// validation/dpd_shardlow/run.sh: 50 time units, N = 1372, skin 0.8, seeds 1-4): S1 1.0111 +-
+// 0.0008 (four means 1.0088-1.0124). A temporary variant of ShardlowS1, not kept, gave
+// 1.0120 +- 0.0017 with the sweep at the end of the step (B A B O) and 0.9675 +- 0.0008
+// between two half drifts (B A O A B): where T is read does not matter, and no reordering of
+// one sweep reaches 1%. Plain NVE (dpd_conservative alone; the same script) drifts by +0.0010
+// per bead per time unit at dt = 0.05 and 25x less at 0.025: the conservative force's
+// discretisation is what is left (as Hafskjold,
 // Liew & Shinoda, Mol. Simul. 30, 879 (2004) and Peters, EPL 66, 311 (2004) found).
 //
 // Skins: 0.5 up to dt = 0.04; at dt = 0.05 the fastest beads (|v| ~ 5, a 1e-5 tail of the

@@ -35,6 +35,24 @@ PairCount listed_pairs(const ParticleData& p, const NeighborList& list) {
   return count;
 }
 
+/// Every pair the O(N^2) oracle finds within cut-off + skin is listed exactly once (half) or
+/// twice (full), and nothing else is.
+void expect_same_pairs_as_oracle(const ParticleData& p, const Box& box, const NeighborList& list,
+                                 NeighborStorage storage) {
+  const auto expected = all_pairs(p, box, [&](std::size_t i, std::size_t j) {
+    return list.pair_cutoff(p, i, j) + list.skin();
+  });
+  ASSERT_GT(expected.size(), 1000u);
+  const PairCount got = listed_pairs(p, list);
+  const int multiplicity = storage == NeighborStorage::full ? 2 : 1;
+  EXPECT_EQ(got.size(), expected.size());
+  for (const auto& pr : expected) {
+    auto it = got.find(pr);
+    ASSERT_NE(it, got.end()) << "missing pair " << pr.first << "-" << pr.second;
+    EXPECT_EQ(it->second, multiplicity) << "pair " << pr.first << "-" << pr.second;
+  }
+}
+
 struct Case {
   std::array<bool, 3> periodic;
   NeighborStorage storage;
@@ -58,18 +76,7 @@ TEST_P(NeighborListVsAllPairs, SamePairs) {
   comm.build(p, box, list.ghost_width(p));
   list.build(p, box);
 
-  const auto expected = all_pairs(p, box, [&](std::size_t i, std::size_t j) {
-    return list.pair_cutoff(p, i, j) + list.skin();
-  });
-  ASSERT_GT(expected.size(), 1000u);
-  const PairCount got = listed_pairs(p, list);
-  const int multiplicity = c.storage == NeighborStorage::full ? 2 : 1;
-  EXPECT_EQ(got.size(), expected.size());
-  for (const auto& pr : expected) {
-    auto it = got.find(pr);
-    ASSERT_NE(it, got.end()) << "missing pair " << pr.first << "-" << pr.second;
-    EXPECT_EQ(it->second, multiplicity) << "pair " << pr.first << "-" << pr.second;
-  }
+  expect_same_pairs_as_oracle(p, box, list, c.storage);
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -107,18 +114,7 @@ TEST_P(NeighborListSubdivision, EveryPairOnceWhateverTheGrid) {
   SerialComm comm;
   comm.build(p, box, list.ghost_width(p));
   list.build(p, box);
-  const auto expected = all_pairs(p, box, [&](std::size_t i, std::size_t j) {
-    return list.pair_cutoff(p, i, j) + list.skin();
-  });
-  ASSERT_GT(expected.size(), 1000u);
-  const PairCount got = listed_pairs(p, list);
-  const int multiplicity = c.storage == NeighborStorage::full ? 2 : 1;
-  EXPECT_EQ(got.size(), expected.size());
-  for (const auto& pr : expected) {
-    auto it = got.find(pr);
-    ASSERT_NE(it, got.end()) << "missing pair " << pr.first << "-" << pr.second;
-    EXPECT_EQ(it->second, multiplicity) << "pair " << pr.first << "-" << pr.second;
-  }
+  expect_same_pairs_as_oracle(p, box, list, c.storage);
 }
 
 INSTANTIATE_TEST_SUITE_P(
