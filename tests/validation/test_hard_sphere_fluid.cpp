@@ -3,11 +3,13 @@
 // against Carnahan-Starling at eta = 0.2 .. 0.45, the collision rate against the same contact
 // value g(sigma) (Z - 1 = Gamma sigma sqrt(pi m / kT) / 6, exact for hard spheres), the
 // self-diffusion coefficient against Speedy's fit, and a long dense run (phi = 0.45) that must
-// conserve energy and momentum to round-off without any overlap. Unit diameter, mass, kT.
+// conserve energy and momentum to round-off without any overlap; a binary mixture against BMCSL.
+// Unit diameter, mass, kT.
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <vector>
@@ -86,6 +88,64 @@ TEST(HardSphereFluid, EquationOfStateMatchesCarnahanStarling) {
     EXPECT_LT(3 * z_err.standard_error, 0.005 * z) << "eta " << eta << ": run longer";
     EXPECT_NEAR(z, z_cs, 0.01 * z_cs) << "eta " << eta;
     EXPECT_NEAR(z_from_rate, z, 0.005 * z) << "eta " << eta;
+    md.check_no_overlaps();
+  }
+}
+
+/// BMCSL (Boublik; Mansoori, Carnahan, Starling & Leland) compressibility factor of a mixture
+/// with number fractions x_i and diameters sigma_i at number density rho.
+double bmcsl(double rho, const std::vector<double>& x, const std::vector<double>& sigma) {
+  std::array<double, 4> xi{};
+  for (int k = 0; k < 4; ++k)
+    for (std::size_t i = 0; i < x.size(); ++i)
+      xi[k] += std::numbers::pi / 6 * rho * x[i] * std::pow(sigma[i], k);
+  const double g = 1 - xi[3];
+  const double beta_p =
+      6 / std::numbers::pi *
+      (xi[0] / g + 3 * xi[1] * xi[2] / (g * g) + (3 - xi[3]) * xi[2] * xi[2] * xi[2] / (g * g * g));
+  return beta_p / rho;
+}
+
+TEST(HardSphereFluid, BinaryMixtureEquationOfStateMatchesBmcsl) {
+  // Diameters 1 and 0.5, equal numbers, N = 1000, total packing fraction 0.30 and 0.40; 20
+  // blocks of 40,000 collisions. BMCSL is within a few tenths of a percent of simulations of
+  // such moderate size ratios (Jackson, Rowlinson & van Swol, J. Phys. Chem. 91, 4907, 1987;
+  // Barosova et al., Mol. Phys. 87, 423, 1996), a little low like CS, so 1% holds that, the
+  // O(1/N) shift and 3 standard errors (asserted below 0.5% of Z). Measured (2026-12-12):
+  // eta 0.30 Z = 3.5151(43) (BMCSL 3.5058, +0.26%), 0.40 5.9523(75) (5.9305, +0.37%).
+  constexpr std::size_t n = 1000;
+  constexpr int blocks = 20;
+  for (const double eta : {0.3, 0.4}) {
+    const RadiusDistribution sizes = RadiusDistribution::bidisperse(0.25, 0.5, 0.5);
+    System s;
+    s.box = Box::cube(box_length_for_packing_fraction(n, sizes.mean_radius_cubed(), eta));
+    const double shrink = std::cbrt(0.25 / eta);
+    insert_random(s, n, RadiusDistribution::bidisperse(0.25 * shrink, 0.5 * shrink, 0.5), 0,
+                  ParticleMass::fixed(1.0), 11);
+    assign_maxwell_boltzmann(s.particles, 1.0, 11, 3);
+    HardSphereMD md(s);
+    md.compress({.target_packing_fraction = eta, .kT = 1.0, .diameter_growth_rate = 0.1});
+    md.run_collisions(20 * n);
+    md.reset_statistics();
+    const double kT = md.temperature();
+    std::vector<double> z_blocks;
+    double virial = 0.0, duration = 0.0;
+    for (int b = 0; b < blocks; ++b) {
+      md.run_collisions(40'000);
+      z_blocks.push_back(md.compressibility_factor());
+      virial += md.collision_virial_sum();
+      duration += md.observation_time();
+      md.reset_statistics();
+    }
+    const double z = 1.0 + virial / (3.0 * n * kT * duration);
+    const BlockAverage z_err = block_average(z_blocks, blocks);
+    const double rho = static_cast<double>(n) / md.box().volume();
+    const double z_bmcsl = bmcsl(rho, {0.5, 0.5}, {0.5, 1.0});
+    fmt::print("binary mixture 1:0.5, eta {:.2f}: Z = {:.4f} +- {:.4f} (BMCSL {:.4f}, {:+.2f}%)\n",
+               eta, z, z_err.standard_error, z_bmcsl, 100 * (z / z_bmcsl - 1));
+    EXPECT_NEAR(md.packing_fraction(), eta, 1e-12);
+    EXPECT_LT(3 * z_err.standard_error, 0.005 * z) << "eta " << eta << ": run longer";
+    EXPECT_NEAR(z, z_bmcsl, 0.01 * z_bmcsl) << "eta " << eta;
     md.check_no_overlaps();
   }
 }

@@ -41,6 +41,7 @@ namespace {
 
 using config_detail::located;
 using config_detail::output_path;
+using config_detail::read_radius_distribution;
 
 namespace fs = std::filesystem;
 
@@ -274,31 +275,6 @@ void fill_lattice(const TomlTable& t, const BoxSpec& box_spec, System& system) {
                          static_cast<std::int64_t>(i));
   }
   system.box = box;
-}
-
-RadiusDistribution read_radius_distribution(const TomlTable& t, double species_radius) {
-  const std::string kind =
-      t.optional_choice("radius_distribution", "mono", {"mono", "bidisperse", "lognormal"});
-  const double radius = t.optional<double>("radius", species_radius, Range::positive());
-  if (kind != "bidisperse") {
-    t.forbid("large_radius", "it is used only with radius_distribution = \"bidisperse\"");
-    t.forbid("large_fraction", "it is used only with radius_distribution = \"bidisperse\"");
-  }
-  if (kind != "lognormal")
-    t.forbid("lognormal_sigma", "it is used only with radius_distribution = \"lognormal\"");
-  RadiusDistribution d;
-  if (kind == "mono") {
-    d = RadiusDistribution::mono(radius);
-  } else if (kind == "bidisperse") {
-    d = RadiusDistribution::bidisperse(radius,
-                                       t.required<double>("large_radius", Range::positive()),
-                                       t.required<double>("large_fraction", Range::closed(0, 1)));
-  } else {
-    d = RadiusDistribution::lognormal(radius,
-                                      t.required<double>("lognormal_sigma", Range::positive()));
-  }
-  located(t.where("radius_distribution"), [&] { d.validate(); });
-  return d;
 }
 
 void fill_random(const TomlTable& t, const BoxSpec& box_spec, System& system) {
@@ -1093,6 +1069,35 @@ double max_force(const ParticleData& p) {
 }
 
 }  // namespace
+
+namespace config_detail {
+
+RadiusDistribution read_radius_distribution(const TomlTable& t, double species_radius) {
+  const std::string kind =
+      t.optional_choice("radius_distribution", "mono", {"mono", "bidisperse", "lognormal"});
+  const double radius = t.optional<double>("radius", species_radius, Range::positive());
+  if (kind != "bidisperse") {
+    t.forbid("large_radius", "it is used only with radius_distribution = \"bidisperse\"");
+    t.forbid("large_fraction", "it is used only with radius_distribution = \"bidisperse\"");
+  }
+  if (kind != "lognormal")
+    t.forbid("lognormal_sigma", "it is used only with radius_distribution = \"lognormal\"");
+  RadiusDistribution d;
+  if (kind == "mono") {
+    d = RadiusDistribution::mono(radius);
+  } else if (kind == "bidisperse") {
+    d = RadiusDistribution::bidisperse(radius,
+                                       t.required<double>("large_radius", Range::positive()),
+                                       t.required<double>("large_fraction", Range::closed(0, 1)));
+  } else {
+    d = RadiusDistribution::lognormal(radius,
+                                      t.required<double>("lognormal_sigma", Range::positive()));
+  }
+  located(t.where("radius_distribution"), [&] { d.validate(); });
+  return d;
+}
+
+}  // namespace config_detail
 
 RunConfig build_from_toml_file(const std::string& path, const BuildOptions& options) {
   return build(TomlDocument::from_file(path), options);

@@ -36,17 +36,21 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
   config.shape = t.required_choice("shape", {"sphere", "cube"});
   const bool cubes = config.shape == "cube";
   if (cubes) {
-    for (const char* key : {"radius", "start_packing_fraction", "growth_rate"})
+    for (const char* key :
+         {"radius", "start_packing_fraction", "growth_rate", "density", "radius_distribution",
+          "large_radius", "large_fraction", "lognormal_sigma"})
       t.forbid(key, "it is used only with shape = \"sphere\"");
   } else {
     t.forbid("edge", "it is used only with shape = \"cube\"");
   }
   const auto count = t.required<std::uint64_t>("count", Range::positive());
+  if (t.has("mass") && t.has("density"))
+    t.fail("density",
+           fmt::format("give {} or {}, not both", t.key_path("mass"), t.key_path("density")));
   const double mass = t.optional<double>("mass", 1.0, Range::positive());
   const double kT = t.optional<double>("temperature", 1.0, Range::positive());
   const double phi = t.required<double>(
-      "packing_fraction",
-      cubes ? Range::open(0.0, 1.0) : Range::open_closed(0.0, kMonodisperseMaxPackingFraction));
+      "packing_fraction", cubes ? Range::open(0.0, 1.0) : Range::open_closed(0.0, 1.0));
   EventDrivenSchedule& s = config.schedule;
   s.equilibrate = t.optional<double>("equilibrate", 0.0, Range::non_negative());
   s.duration = t.required<double>("time", Range::positive());
@@ -79,7 +83,21 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     });
     s.rdf_length = edge;
   } else {
-    const double radius = t.optional<double>("radius", 0.5, Range::positive());
+    // Mono-, bidisperse (a binary mixture) or lognormal (polydisperse) radii, with the keys
+    // of [particles]; masses fixed or from a density.
+    const RadiusDistribution final_radii = config_detail::read_radius_distribution(t, 0.5);
+    const auto density = t.find<double>("density", Range::positive());
+    const bool monodisperse =
+        final_radii.kind == RadiusDistribution::Kind::mono ||
+        (final_radii.kind == RadiusDistribution::Kind::bidisperse &&
+         (final_radii.large_fraction == 0.0 || final_radii.large_fraction == 1.0 ||
+          final_radii.large_radius == final_radii.radius));
+    if (monodisperse && phi > kMonodisperseMaxPackingFraction)
+      t.fail("packing_fraction",
+             fmt::format("{} = {} is above the densest packing of equal spheres, pi/sqrt(18) = "
+                         "{:.4f}",
+                         t.key_path("packing_fraction"), phi, kMonodisperseMaxPackingFraction),
+             "a hard-sphere fluid freezes above 0.494 and jams near 0.64 when compressed fast");
     const double start_phi =
         t.optional<double>("start_packing_fraction", std::min(phi, kInsertionPackingFraction),
                            Range::open_closed(0.0, 0.5));
@@ -90,14 +108,19 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
                          t.key_path("packing_fraction"), phi));
     System system;
     system.seed = seed;
-    const double length = box_length_for_packing_fraction(count, radius * radius * radius, phi);
+    const double length =
+        box_length_for_packing_fraction(count, final_radii.mean_radius_cubed(), phi);
     system.box = Box({0, 0, 0}, {length, length, length}, {true, true, true});
-    system.species.add({"sphere", mass, radius});
-    // Inserted small enough for start_phi, then grown to `radius` at phi.
-    RadiusDistribution radii;
-    radii.radius = radius * std::cbrt(start_phi / phi);
-    ParticleMass m;
-    m.value = mass;
+    system.species.add({"sphere", mass, final_radii.radius});
+    // Inserted small enough for start_phi, then grown (all radii by one factor) at phi.
+    const double shrink = std::cbrt(start_phi / phi);
+    RadiusDistribution radii = final_radii;
+    radii.radius *= shrink;
+    radii.large_radius *= shrink;
+    // A density gives each sphere the mass of its FINAL size (growth keeps masses).
+    const ParticleMass m = density
+                               ? ParticleMass::from_density(*density / (shrink * shrink * shrink))
+                               : ParticleMass::fixed(mass);
     located(t.where("count"), [&] {
       insert_random(system, count, radii, 0, m, seed);
       assign_maxwell_boltzmann(system.particles, kT, seed, 3);
@@ -114,7 +137,7 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     }
     config.simulation =
         located(t.where("count"), [&] { return std::make_unique<EventDrivenSimulation>(system); });
-    s.rdf_length = 2.0 * radius;
+    s.rdf_length = 2.0 * final_radii.radius;
   }
 
   const TomlTable output = root.table("output");

@@ -3,6 +3,7 @@
 // name file, line and key.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -90,6 +91,53 @@ sample_every = 0.25
   EXPECT_GT(last.rotational_temperature, 0.0);
 }
 
+TEST(ConfigEventDriven, BinaryMixturesTakeTheParticleSizeKeysAndMassesFromADensity) {
+  const std::string text = replace_first(kSpheres, "temperature = 1.0", R"(temperature = 1.0
+radius_distribution = "bidisperse"
+radius = 0.25
+large_radius = 0.5
+large_fraction = 0.4
+density = 2.0)");
+  EventDrivenConfig config = build_text(text);
+  EventDrivenSimulation& sim = *config.simulation;
+  sim.compress(*config.compression);
+  EXPECT_NEAR(sim.packing_fraction(), 0.35, 1e-12);
+  // Exactly 80 large spheres; every mass is 2 (4/3) pi r^3 at the grown radius.
+  const System frame = sim.frame();
+  const ParticleData& p = frame.particles;
+  int large = 0;
+  for (std::size_t i = 0; i < p.n_local(); ++i) {
+    const bool big = std::abs(p.radius[i] - 0.5) < 1e-12;
+    EXPECT_TRUE(big || std::abs(p.radius[i] - 0.25) < 1e-12) << p.radius[i];
+    large += big ? 1 : 0;
+    EXPECT_NEAR(p.mass[i], 2.0 * 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3), 1e-12);
+  }
+  EXPECT_EQ(large, 80);
+  EXPECT_DOUBLE_EQ(config.schedule.rdf_length, 0.5);  // the small diameter
+  const EventDrivenSample last = sim.run(config.schedule);
+  EXPECT_GT(last.compressibility_factor, 1.5);
+  EXPECT_NEAR(last.temperature, 1.0, 0.3);
+}
+
+TEST(ConfigEventDriven, LognormalRadiiMayPackAboveTheMonodisperseMaximumInInput) {
+  // 0.75 is refused for equal spheres but allowed to a polydisperse input (the engine's own
+  // jamming check is what stops an impossible one); here only the build is checked.
+  const std::string text =
+      replace_first(replace_first(kSpheres, "temperature = 1.0",
+                                  "temperature = 1.0\nradius_distribution = \"lognormal\"\n"
+                                  "lognormal_sigma = 0.2"),
+                    "packing_fraction = 0.35", "packing_fraction = 0.75");
+  EventDrivenConfig config = build_text(text);
+  EXPECT_DOUBLE_EQ(config.compression->target_packing_fraction, 0.75);
+  double r_min = 1e9, r_max = 0;
+  const System frame = config.simulation->frame();
+  for (double r : frame.particles.radius) {
+    r_min = std::min(r_min, r);
+    r_max = std::max(r_max, r);
+  }
+  EXPECT_GT(r_max / r_min, 1.5);
+}
+
 TEST(ConfigEventDriven, BadInputsNameTheKey) {
   auto expect_error = [](const std::string& text, const std::string& piece, const std::string& key,
                          const std::string& message) {
@@ -98,7 +146,16 @@ TEST(ConfigEventDriven, BadInputsNameTheKey) {
     EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
   };
   expect_error(replace_first(kSpheres, "packing_fraction = 0.35", "packing_fraction = 0.8"),
-               "packing_fraction = 0.8", "event_driven.packing_fraction", "out of range");
+               "packing_fraction = 0.8", "event_driven.packing_fraction",
+               "above the densest packing of equal spheres");
+  expect_error(replace_first(kSpheres, "packing_fraction = 0.35", "packing_fraction = 1.2"),
+               "packing_fraction = 1.2", "event_driven.packing_fraction", "out of range");
+  expect_error(
+      replace_first(kSpheres, "temperature = 1.0", "temperature = 1.0\nmass = 2\ndensity = 1"),
+      "density = 1", "event_driven.density", "not both");
+  expect_error(replace_first(kSpheres, "temperature = 1.0", "temperature = 1.0\nlarge_radius = 1"),
+               "large_radius = 1", "event_driven.large_radius",
+               "radius_distribution = \"bidisperse\"");
   expect_error(replace_first(kSpheres, "shape = \"sphere\"", "shape = \"cube\"\nradius = 0.5"),
                "radius = 0.5", "event_driven.radius", "used only with shape = \"sphere\"");
   expect_error(replace_first(replace_first(kSpheres, "shape = \"sphere\"", "shape = \"cube\""),
