@@ -20,6 +20,12 @@ check "$out" "r_c / r_equal-volume-sphere = 0.48237"  # the paper's 0.483 for N 
 out="$("$bin" shape rod --spheres 5 --overlap 0.5 2>&1)"
 check "$out" "aspect ratio L/D = 3"
 
+# B2 of two r^-400 spheres of diameter 1: (2 pi / 3) Gamma(1 - 3/400) = 2.1101, a hard sphere of
+# diameter 1.0025 (to the Monte Carlo error, 0.3%).
+out="$("$bin" shape sphere --radius 0.5 --second-virial --exponent 400 --cutoff 1.1 --samples 100000 2>&1)"
+check "$out" "second virial coefficient B2 = 2.1"
+check "$out" "hard sphere of diameter 1.00"
+
 printf '0 0 0 0.5\n1 0 0 0.5   # touching: one body\n' > "$work/dumbbell.txt"
 out="$("$bin" shape file "$work/dumbbell.txt" 2>&1)" || { echo "FAIL: dumbbell"; fail=1; }
 check "$out" "2 spheres"
