@@ -29,46 +29,63 @@ struct RunOptions {
   int threads = -1;
   bool quiet = false;
 };
-/// An input with [event_driven]: exact hard-body MD on a time schedule (no steps, no
-/// checkpoints yet). --steps limits the number of thermo samples.
+/// An input with [event_driven]: exact hard-body MD on a time schedule (no steps).
+/// --steps limits the number of thermo samples; --resume continues from a checkpoint that
+/// [event_driven.checkpoint] wrote.
 int run_event_driven(const RunOptions& opt) {
-  if (!opt.resume.empty())
-    throw Error("event-driven runs cannot be resumed from a checkpoint yet", opt.resume,
-                "run the input again from the start");
   BuildOptions build;
+  build.resume = !opt.resume.empty();
   build.output_directory = opt.output_dir;
   EventDrivenConfig config = build_event_driven_from_toml_file(opt.input, build);
   EventDrivenSimulation& sim = *config.simulation;
   if (opt.steps >= 0)
     config.schedule.duration = std::min(
         config.schedule.duration, static_cast<double>(opt.steps) * config.schedule.sample_every);
+  const std::uint64_t samples = EventDrivenSimulation::sample_count(config.schedule);
+  std::uint64_t first_sample = 0;
+  if (build.resume) {
+    sim.load_checkpoint(opt.resume);
+    first_sample = *sim.resumed_sample();
+    fmt::print(stderr, "mesopart: resumed from '{}' at t = {:.6g} (sample {})\n", opt.resume,
+               sim.time(), first_sample);
+    if (first_sample > samples)
+      throw Error(fmt::format("the checkpoint is at sample {}, past the end of the run ({} "
+                              "samples)",
+                              first_sample, samples),
+                  opt.resume, "raise [event_driven] time or --steps");
+  }
   fmt::print(stderr,
              "mesopart {}: event-driven hard {}s, {} bodies, box {:.6g} x {:.6g} x {:.6g}\n",
              MESOPART_VERSION, config.shape, sim.size(), sim.box().length(0), sim.box().length(1),
              sim.box().length(2));
+  // Collisions before this invocation (a resumed run's checkpoint), left out of the rate.
+  const std::uint64_t collisions_before =
+      sim.has_cubes() ? sim.cubes()->total_collisions() : sim.spheres()->total_collisions();
   const auto t0 = std::chrono::steady_clock::now();
-  if (config.compression) {
+  // A resumed run continues the compressed, equilibrated state of its checkpoint.
+  if (config.compression && !build.resume) {
     const CompressionResult c = sim.compress(*config.compression);
     fmt::print(stderr,
                "mesopart: compressed to packing fraction {:.6g} in {} collisions (t = {:.4g})\n",
                c.packing_fraction, c.collisions, c.duration);
   }
   std::uint64_t total_collisions = 0;
-  const auto samples = static_cast<std::uint64_t>(
-      std::llround(config.schedule.duration / config.schedule.sample_every));
-  Progress progress(samples, 0, 1, opt.quiet);
-  const EventDrivenSample last = sim.run(
-      config.schedule, [&](std::uint64_t done, std::uint64_t) { progress.update(done, 0.0); });
+  Progress progress(samples - first_sample, first_sample, 1, opt.quiet);
+  const EventDrivenSample last = sim.run(config.schedule, [&](std::uint64_t done, std::uint64_t) {
+    progress.update(done - first_sample, 0.0);
+  });
   progress.finish();
+  if (config.schedule.checkpoint_final && !sim.checkpoints_written().empty())
+    fmt::print(stderr, "mesopart: checkpoint '{}'\n", sim.checkpoints_written().back());
   total_collisions =
       sim.has_cubes() ? sim.cubes()->total_collisions() : sim.spheres()->total_collisions();
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   fmt::print(stderr,
              "mesopart: t = {:.6g}, {} collisions in {:.3g} s ({:.4g} per second); last sample: "
              "T = {:.6g}, Z = {:.6g}, packing fraction {:.6g}\n",
-             sim.time(), total_collisions, wall,
-             wall > 0 ? static_cast<double>(total_collisions) / wall : 0.0, last.temperature,
-             last.compressibility_factor, last.packing_fraction);
+             sim.time(), total_collisions - collisions_before, wall,
+             wall > 0 ? static_cast<double>(total_collisions - collisions_before) / wall : 0.0,
+             last.temperature, last.compressibility_factor, last.packing_fraction);
   if (const auto& d = sim.diffusion())
     fmt::print(stderr, "mesopart: D = {:.6g} +- {:.2g} (MSD fit over t = {} to {})\n", d->diffusion,
                d->diffusion_error, d->t_min, d->t_max);
@@ -84,8 +101,9 @@ Command add_run_command(CLI::App& app) {
       ->required();
   sub->add_option("--resume", opt->resume,
                   "Continue bit-for-bit from this checkpoint (written by the same input) up to "
-                  "[run] steps in total");
-  sub->add_option("--steps", opt->steps, "Stop after this step (overrides [run] steps)");
+                  "[run] steps in total ([event_driven]: to the end of its time)");
+  sub->add_option("--steps", opt->steps,
+                  "Stop after this step (overrides [run] steps; [event_driven]: this sample)");
   sub->add_option("--threads", opt->threads, "OpenMP threads (overrides [run] threads)");
   sub->add_option("--output-dir", opt->output_dir, "Directory for outputs (overrides [output])");
   sub->add_flag("--quiet,-q", opt->quiet, "No progress line");

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "mesopart/core/box.hpp"
+#include "mesopart/core/bytes.hpp"
 #include "mesopart/core/vec3.hpp"
 
 namespace mesopart {
@@ -83,6 +84,59 @@ class EventCellGrid {
       n[d] = raw - shift[d] * cells_[d];
     }
     return {flat(n), shift};
+  }
+
+  /// Writes the grid verbatim: the cells, and each cell's member list in its order (which sets
+  /// the order predictions visit neighbours in, and so the order of pushes and of ties).
+  void save_state(ByteWriter& out) const {
+    out.put(lo_);
+    out.put(cells_);
+    out.put(width_);
+    out.put<std::uint64_t>(members_.size());
+    for (const auto& list : members_) out.put_vector(list);
+    out.put_vector(coord_);
+    out.put_vector(slot_);
+  }
+  /// Restores what save_state wrote; throws Error when it does not describe n_particles
+  /// particles in a consistent grid.
+  void load_state(ByteReader& in, std::size_t n_particles) {
+    auto fail = [] {
+      throw Error("the saved cell grid is inconsistent", "checkpoint",
+                  "the checkpoint is corrupt or from another input");
+    };
+    const auto lo = in.get<Vec3>();
+    const auto cells = in.get<CellCoord>();
+    const auto width = in.get<Vec3>();
+    const auto n_cells = in.get<std::uint64_t>();
+    for (const int c : cells)
+      if (c < 1) fail();
+    if (n_cells != static_cast<std::uint64_t>(cells[0]) * static_cast<std::uint64_t>(cells[1]) *
+                       static_cast<std::uint64_t>(cells[2]))
+      fail();
+    std::vector<std::vector<std::uint32_t>> members;
+    members.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(n_cells, 1u << 20)));
+    std::size_t listed = 0;
+    for (std::uint64_t c = 0; c < n_cells; ++c) {
+      members.push_back(in.get_vector<std::uint32_t>());
+      for (const std::uint32_t i : members.back())
+        if (i >= n_particles) fail();
+      listed += members.back().size();
+    }
+    auto coord = in.get_vector<CellCoord>();
+    auto slot = in.get_vector<std::uint32_t>();
+    if (listed != n_particles || coord.size() != n_particles || slot.size() != n_particles) fail();
+    lo_ = lo;
+    cells_ = cells;
+    width_ = width;
+    members_ = std::move(members);
+    coord_ = std::move(coord);
+    slot_ = std::move(slot);
+    for (std::uint32_t i = 0; i < n_particles; ++i) {
+      for (int d = 0; d < 3; ++d)
+        if (coord_[i][d] < 0 || coord_[i][d] >= cells_[d]) fail();
+      const auto& list = members_[static_cast<std::size_t>(flat(coord_[i]))];
+      if (slot_[i] >= list.size() || list[slot_[i]] != i) fail();
+    }
   }
 
   /// The face of cell coordinate `coord` on `axis` in direction dir (+1 upper, -1 lower).

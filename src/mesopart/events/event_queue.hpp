@@ -11,6 +11,8 @@
 #include <span>
 #include <vector>
 
+#include "mesopart/core/bytes.hpp"
+
 namespace mesopart {
 
 /// One scheduled event. `kind` and `detail` are the engine's own (e.g. collision / cell
@@ -79,6 +81,44 @@ class EventQueue {
 
   /// Stale events discarded so far (by top_current and compact).
   std::uint64_t stale_dropped() const { return stale_dropped_; }
+
+  /// Writes the heap verbatim (its array order, field by field so no padding is written) and
+  /// the stale count: a loaded queue pops the same events in the same order, ties included.
+  void save_state(ByteWriter& out) const {
+    out.put<std::uint64_t>(heap_.size());
+    for (const Event& e : heap_) {
+      out.put(e.time);
+      out.put(e.a);
+      out.put(e.b);
+      out.put(e.counter_a);
+      out.put(e.counter_b);
+      out.put(e.kind);
+      out.put(e.detail);
+    }
+    out.put(stale_dropped_);
+  }
+  /// Restores what save_state wrote; throws Error for an event naming a particle >= n_particles.
+  void load_state(ByteReader& in, std::size_t n_particles) {
+    const auto n = in.get<std::uint64_t>();
+    std::vector<Event> heap;
+    heap.reserve(static_cast<std::size_t>(std::min<std::uint64_t>(n, 1u << 20)));
+    for (std::uint64_t k = 0; k < n; ++k) {
+      Event e;
+      e.time = in.get<double>();
+      e.a = in.get<std::uint32_t>();
+      e.b = in.get<std::uint32_t>();
+      e.counter_a = in.get<std::uint32_t>();
+      e.counter_b = in.get<std::uint32_t>();
+      e.kind = in.get<std::uint16_t>();
+      e.detail = in.get<std::int16_t>();
+      if (e.a >= n_particles || (e.b != Event::no_particle && e.b >= n_particles))
+        throw Error("the saved event queue names a particle the engine does not have", "checkpoint",
+                    "the checkpoint is corrupt or from another input");
+      heap.push_back(e);
+    }
+    heap_ = std::move(heap);
+    stale_dropped_ = in.get<std::uint64_t>();
+  }
 
  private:
   // std heaps are max-heaps: "later" as the ordering puts the earliest event on top. Equal

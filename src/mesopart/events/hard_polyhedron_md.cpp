@@ -6,8 +6,10 @@
 #include <cmath>
 #include <limits>
 
+#include "mesopart/core/bytes.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/core/random.hpp"
+#include "mesopart/events/engine_state.hpp"
 #include "mesopart/events/polyhedron_contact.hpp"
 
 namespace mesopart {
@@ -518,6 +520,124 @@ double HardPolyhedronMD::compressibility_factor() const {
 
 double HardPolyhedronMD::pressure() const {
   return static_cast<double>(size()) * temperature() * compressibility_factor() / box_.volume();
+}
+
+// ---- checkpoints ----
+
+namespace {
+
+constexpr const char* kStateTag = "HardPolyhedronMD/1";
+using engine_state::check_box;
+using engine_state::kResumeHint;
+using engine_state::save_box;
+
+}  // namespace
+
+void HardPolyhedronMD::save_state(ByteWriter& out) const {
+  out.put_string(kStateTag);
+  out.put<std::uint64_t>(size());
+  save_box(out, box_);
+  out.put(shape_.volume());
+  out.put(shape_.circumradius());
+  out.put(mass_);
+  out.put(options_.contact_tolerance);
+  out.put<std::int32_t>(options_.max_iterations);
+  out.put<std::int32_t>(options_.max_cells_per_axis);
+  out.put(options_.queue_events_per_particle);
+  out.put(time_);
+  for (const Flight& f : flight_) {  // field by field: the padding of Flight is not state
+    out.put(f.x);
+    out.put(f.t_last);
+    out.put(f.v);
+    out.put(f.q);
+    out.put(f.w);
+  }
+  out.put_vector(image_);
+  out.put_vector(counter_);
+  out.put_vector(next_crossing_);
+  grid_.save_state(out);
+  queue_.save_state(out);
+  for (const std::uint64_t c : {collisions_, total_collisions_, cell_crossings_, rechecks_,
+                                prediction_calls_, prediction_iterations_})
+    out.put(c);
+  out.put(virial_sum_);
+  out.put(statistics_start_);
+}
+
+void HardPolyhedronMD::load_state(ByteReader& in) {
+  if (in.get_string() != kStateTag)
+    throw Error("the checkpoint does not hold a hard-polyhedron engine state", "checkpoint",
+                kResumeHint);
+  const auto n = in.get<std::uint64_t>();
+  if (n != size())
+    throw Error(fmt::format("the checkpoint holds {} bodies, the input {}", n, size()),
+                "checkpoint", kResumeHint);
+  check_box(in, box_, "bodies");
+  const double volume = in.get<double>(), circumradius = in.get<double>();
+  if (volume != shape_.volume() || circumradius != shape_.circumradius())
+    throw Error(fmt::format("the checkpoint's bodies have volume {:.17g} and circumradius "
+                            "{:.17g}, the input's {:.17g} and {:.17g}",
+                            volume, circumradius, shape_.volume(), shape_.circumradius()),
+                "checkpoint", kResumeHint);
+  const double mass = in.get<double>();
+  if (mass != mass_)
+    throw Error(
+        fmt::format("the checkpoint's bodies have mass {:.17g}, the input's {:.17g}", mass, mass_),
+        "checkpoint", kResumeHint);
+  const double contact_tolerance = in.get<double>();
+  const auto max_iterations = in.get<std::int32_t>();
+  const auto max_cells = in.get<std::int32_t>();
+  const double events_per_particle = in.get<double>();
+  if (contact_tolerance != options_.contact_tolerance ||
+      max_iterations != options_.max_iterations || max_cells != options_.max_cells_per_axis ||
+      events_per_particle != options_.queue_events_per_particle)
+    throw Error(fmt::format("the checkpoint was written with contact_tolerance = {}, "
+                            "max_iterations = {}, max_cells_per_axis = {}, "
+                            "queue_events_per_particle = {}; this engine has {}, {}, {}, {}",
+                            contact_tolerance, max_iterations, max_cells, events_per_particle,
+                            options_.contact_tolerance, options_.max_iterations,
+                            options_.max_cells_per_axis, options_.queue_events_per_particle),
+                "checkpoint", "resume with the engine options that wrote the checkpoint");
+  const double time = in.get<double>();
+  std::vector<Flight> flight(size());
+  for (Flight& f : flight) {
+    f.x = in.get<Vec3>();
+    f.t_last = in.get<double>();
+    f.v = in.get<Vec3>();
+    f.q = in.get<Quat>();
+    f.w = in.get<Vec3>();
+  }
+  auto image = in.get_vector<Image>();
+  auto counter = in.get_vector<std::uint32_t>();
+  auto next_crossing = in.get_vector<double>();
+  if (image.size() != size() || counter.size() != size() || next_crossing.size() != size())
+    throw Error("the checkpoint's per-body lists have the wrong length", "checkpoint",
+                "the checkpoint is corrupt or from another version");
+  EventCellGrid grid;
+  grid.load_state(in, size());
+  EventQueue queue;
+  queue.load_state(in, size());
+  std::uint64_t counts[6];
+  for (std::uint64_t& c : counts) c = in.get<std::uint64_t>();
+  const double virial_sum = in.get<double>();
+  const double statistics_start = in.get<double>();
+
+  time_ = time;
+  flight_ = std::move(flight);
+  image_ = std::move(image);
+  counter_ = std::move(counter);
+  next_crossing_ = std::move(next_crossing);
+  grid_ = std::move(grid);
+  queue_ = std::move(queue);
+  collisions_ = counts[0];
+  total_collisions_ = counts[1];
+  cell_crossings_ = counts[2];
+  rechecks_ = counts[3];
+  prediction_calls_ = counts[4];
+  prediction_iterations_ = counts[5];
+  virial_sum_ = virial_sum;
+  statistics_start_ = statistics_start;
+  check_no_overlaps();
 }
 
 }  // namespace mesopart

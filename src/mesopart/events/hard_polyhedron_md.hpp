@@ -156,6 +156,20 @@ class HardPolyhedronMD {
   /// Absolute contact tolerance (contact_tolerance * circumradius).
   double tolerance() const { return tolerance_; }
 
+  // ---- checkpoints ----
+  /// Writes the whole engine state verbatim: clock, every body's flight (centre and
+  /// orientation at its last update, velocity, angular velocity), images, counters, the cell
+  /// grid with its member order, the event queue in its heap order, statistics and
+  /// diagnostics. Nothing is re-predicted, so saving never changes the run, and an engine that
+  /// loads the state goes on exactly (bit for bit) as this one does.
+  void save_state(ByteWriter& out) const;
+  /// Replaces this engine's state with one save_state wrote. This engine must have been built
+  /// from the same input: the same body count, box, shape (volume and circumradius), mass and
+  /// the options that shape the events (contact_tolerance, max_iterations, max_cells_per_axis,
+  /// queue_events_per_particle); otherwise it throws Error (where "checkpoint") saying what
+  /// differs. Overlaps are checked after loading.
+  void load_state(ByteReader& in);
+
  private:
   enum EventKind : std::uint16_t { kCollision = 0, kCellCrossing = 1, kRecheck = 2 };
 

@@ -7,7 +7,9 @@
 #include <numbers>
 #include <optional>
 
+#include "mesopart/core/bytes.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/events/engine_state.hpp"
 
 namespace mesopart {
 
@@ -508,6 +510,124 @@ double HardSphereMD::compressibility_factor() const {
 
 double HardSphereMD::pressure() const {
   return static_cast<double>(size()) * temperature() * compressibility_factor() / box_.volume();
+}
+
+// ---- checkpoints ----
+
+namespace {
+
+constexpr const char* kStateTag = "HardSphereMD/1";
+using engine_state::check_box;
+using engine_state::kResumeHint;
+using engine_state::save_box;
+
+}  // namespace
+
+void HardSphereMD::save_state(ByteWriter& out) const {
+  out.put_string(kStateTag);
+  out.put<std::uint64_t>(size());
+  save_box(out, box_);
+  out.put<std::int32_t>(options_.max_cells_per_axis);
+  out.put(options_.queue_events_per_particle);
+  out.put(time_);
+  for (const Flight& f : flight_) {  // field by field: the padding of Flight is not state
+    out.put(f.x);
+    out.put(f.t_last);
+    out.put(f.v);
+    out.put(f.radius_start);
+  }
+  out.put_vector(image_);
+  out.put_vector(mass_);
+  out.put_vector(tag_);
+  out.put_vector(counter_);
+  out.put_vector(next_crossing_);
+  out.put(growth_start_);
+  out.put(growth_rate_);
+  grid_.save_state(out);
+  queue_.save_state(out);
+  out.put<std::uint64_t>(compact_above_);
+  out.put(collisions_);
+  out.put(total_collisions_);
+  out.put(cell_crossings_);
+  out.put(virial_sum_);
+  out.put(statistics_start_);
+}
+
+void HardSphereMD::load_state(ByteReader& in) {
+  if (in.get_string() != kStateTag)
+    throw Error("the checkpoint does not hold a hard-sphere engine state", "checkpoint",
+                kResumeHint);
+  const auto n = in.get<std::uint64_t>();
+  if (n != size())
+    throw Error(fmt::format("the checkpoint holds {} spheres, the input {}", n, size()),
+                "checkpoint", kResumeHint);
+  check_box(in, box_, "spheres");
+  const auto max_cells = in.get<std::int32_t>();
+  const auto events_per_particle = in.get<double>();
+  if (max_cells != options_.max_cells_per_axis ||
+      events_per_particle != options_.queue_events_per_particle)
+    throw Error(fmt::format("the checkpoint was written with max_cells_per_axis = {} and "
+                            "queue_events_per_particle = {}, this engine has {} and {}",
+                            max_cells, events_per_particle, options_.max_cells_per_axis,
+                            options_.queue_events_per_particle),
+                "checkpoint", "resume with the engine options that wrote the checkpoint");
+  const double time = in.get<double>();
+  std::vector<Flight> flight(size());
+  for (Flight& f : flight) {
+    f.x = in.get<Vec3>();
+    f.t_last = in.get<double>();
+    f.v = in.get<Vec3>();
+    f.radius_start = in.get<double>();
+  }
+  auto image = in.get_vector<Image>();
+  auto mass = in.get_vector<double>();
+  auto tag = in.get_vector<std::int64_t>();
+  auto counter = in.get_vector<std::uint32_t>();
+  auto next_crossing = in.get_vector<double>();
+  if (image.size() != size() || mass.size() != size() || tag.size() != size() ||
+      counter.size() != size() || next_crossing.size() != size())
+    throw Error("the checkpoint's per-sphere lists have the wrong length", "checkpoint",
+                "the checkpoint is corrupt or from another version");
+  for (std::size_t i = 0; i < size(); ++i) {
+    if (tag[i] != tag_[i])
+      throw Error(fmt::format("sphere {} has tag {} in the checkpoint but {} in the input", i,
+                              tag[i], tag_[i]),
+                  "checkpoint", kResumeHint);
+    if (mass[i] != mass_[i])
+      throw Error(fmt::format("sphere {} (tag {}) has mass {:.17g} in the checkpoint but {:.17g} "
+                              "in the input",
+                              i, tag[i], mass[i], mass_[i]),
+                  "checkpoint", kResumeHint);
+  }
+  const double growth_start = in.get<double>();
+  const double growth_rate = in.get<double>();
+  EventCellGrid grid;
+  grid.load_state(in, size());
+  EventQueue queue;
+  queue.load_state(in, size());
+  const auto compact_above = in.get<std::uint64_t>();
+  const auto collisions = in.get<std::uint64_t>();
+  const auto total_collisions = in.get<std::uint64_t>();
+  const auto cell_crossings = in.get<std::uint64_t>();
+  const double virial_sum = in.get<double>();
+  const double statistics_start = in.get<double>();
+
+  time_ = time;
+  flight_ = std::move(flight);
+  image_ = std::move(image);
+  counter_ = std::move(counter);
+  next_crossing_ = std::move(next_crossing);
+  growth_start_ = growth_start;
+  growth_rate_ = growth_rate;
+  grid_ = std::move(grid);
+  queue_ = std::move(queue);
+  compact_above_ = static_cast<std::size_t>(compact_above);
+  collisions_ = collisions;
+  total_collisions_ = total_collisions;
+  cell_crossings_ = cell_crossings;
+  virial_sum_ = virial_sum;
+  statistics_start_ = statistics_start;
+  check_no_overlaps();
 }
 
 }  // namespace mesopart

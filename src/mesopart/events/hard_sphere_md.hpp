@@ -149,6 +149,19 @@ class HardSphereMD {
   std::size_t queue_size() const { return queue_.size(); }
   std::uint64_t stale_events() const { return queue_.stale_dropped(); }
 
+  // ---- checkpoints ----
+  /// Writes the whole engine state verbatim: clock, every particle's flight (position at its
+  /// last update, velocity, radius), images, masses, tags, counters, growth, the cell grid with
+  /// its member order, the event queue in its heap order, and the statistics. Nothing is
+  /// re-predicted, so saving never changes the run, and an engine that loads the state goes on
+  /// exactly (bit for bit) as this one does — from any point, not only after run_until.
+  void save_state(ByteWriter& out) const;
+  /// Replaces this engine's state with one save_state wrote. This engine must have been built
+  /// from the same input: the same particle count, box, tags and masses and the same options
+  /// that shape the event order (max_cells_per_axis, queue_events_per_particle); otherwise it
+  /// throws Error (where "checkpoint") saying what differs. Overlaps are checked after loading.
+  void load_state(ByteReader& in);
+
  private:
   // What a collision prediction reads of a particle, in one 64-byte cache line: predictions
   // visit ~27 neighbours in random memory order, so one line per neighbour is what counts.

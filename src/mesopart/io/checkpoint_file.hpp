@@ -16,6 +16,10 @@ inline constexpr std::uint32_t kCheckpointVersion = 1;
 /// The first 16 bytes of every checkpoint file.
 inline constexpr std::array<unsigned char, 16> kCheckpointMagic = {
     'M', 'E', 'S', 'O', 'P', 'A', 'R', 'T', '-', 'C', 'K', 'P', 'T', 0, 0, 0};
+/// The first 4 payload bytes say which engine wrote the state, so each kind refuses the other's
+/// clearly: a step-based Simulation ("MPS1", its layout 1) or an event-driven run ("EVDR").
+inline constexpr std::uint32_t kSimulationStateMagic = 0x4d505331;
+inline constexpr std::uint32_t kEventDrivenStateMagic = 0x52445645;
 /// magic + u32 version + u64 payload size + u64 checksum, integers little-endian.
 inline constexpr std::size_t kCheckpointHeaderSize = kCheckpointMagic.size() + 4 + 8 + 8;
 

@@ -25,6 +25,16 @@ namespace fs = std::filesystem;
 /// reached by compression from here.
 constexpr double kInsertionPackingFraction = 0.25;
 
+/// [event_driven.checkpoint]: as [output.checkpoint], counted in samples.
+void read_checkpoint_table(const TomlTable& t, const fs::path& dir, EventDrivenSchedule& s) {
+  const TomlTable ckpt = t.table("checkpoint");
+  if (!ckpt.present()) return;
+  s.checkpoint_path = output_path(dir, ckpt.optional<std::string>("file", "checkpoint.bin"));
+  s.checkpoint_every = ckpt.optional<std::uint64_t>("every", 0);
+  s.checkpoint_final = ckpt.optional<bool>("final", true);
+  ckpt.finish();
+}
+
 EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
   const TomlTable root = doc.root();
   EventDrivenConfig config;
@@ -186,6 +196,7 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     s.trajectory_path = output_path(dir, traj.optional<std::string>("file", "trajectory.xyz"));
     traj.finish();
   }
+  read_checkpoint_table(t, dir, s);
   t.finish();
   doc.finish();
   return config;

@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <filesystem>
 #include <fstream>
 
 #include "mesopart/analysis/orientational_order.hpp"
+#include "mesopart/core/bytes.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/io/atomic_file.hpp"
+#include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/io/extxyz.hpp"
 
 namespace mesopart {
@@ -128,6 +131,117 @@ std::string event_driven_thermo_header() {
          "compressibility_factor,pressure,packing_fraction,collision_rate,cubatic_order";
 }
 
+namespace {
+
+constexpr std::uint32_t kLayoutVersion = 1;
+constexpr const char* kResumeHint = "resume with the input file that wrote the checkpoint";
+
+/// The size of an output file written so far (flushed first).
+std::uint64_t written_bytes(std::ofstream& out, const std::string& path) {
+  out.flush();
+  if (!out) throw Error(fmt::format("writing '{}' failed", path), "output");
+  return static_cast<std::uint64_t>(std::filesystem::file_size(path));
+}
+
+/// Cuts the output file `path` back to the `bytes` it had at the checkpoint `source`.
+void truncate_output(const std::string& path, std::uint64_t bytes, const std::string& source) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  if (ec || size < bytes)
+    throw Error(fmt::format("'{}' {} but had {} bytes when the checkpoint was written", path,
+                            ec ? "cannot be read" : fmt::format("has {} bytes", size), bytes),
+                source,
+                "resume into the output directory of the run that wrote the checkpoint, with "
+                "its files as they were");
+  std::filesystem::resize_file(path, bytes);
+}
+
+}  // namespace
+
+std::uint64_t EventDrivenSimulation::sample_count(const EventDrivenSchedule& schedule) {
+  return std::max<std::uint64_t>(
+      static_cast<std::uint64_t>(std::llround(schedule.duration / schedule.sample_every)), 1);
+}
+
+std::string EventDrivenSimulation::checkpoint_path_for(const std::string& pattern,
+                                                       std::uint64_t sample) {
+  std::string p = pattern;
+  for (const std::string key : {"{sample}", "{step}"})
+    for (auto at = p.find(key); at != std::string::npos; at = p.find(key))
+      p.replace(at, key.size(), std::to_string(sample));
+  return p;
+}
+
+std::optional<std::uint64_t> EventDrivenSimulation::resumed_sample() const {
+  if (!resume_) return std::nullopt;
+  return resume_->sample;
+}
+
+void EventDrivenSimulation::load_checkpoint(const std::string& path) {
+  load_state(read_checkpoint(path), path);
+}
+
+void EventDrivenSimulation::load_state(const std::vector<unsigned char>& payload,
+                                       const std::string& source) {
+  const char* shape = has_cubes() ? "cube" : "sphere";
+  try {
+    ByteReader r(payload);
+    const auto magic = r.get<std::uint32_t>();
+    if (magic == kSimulationStateMagic)
+      throw Error(
+          "the checkpoint was written by a step-based run (an input without "
+          "[event_driven]), not by this event-driven input",
+          "checkpoint", "resume it with the step-based input that wrote it");
+    if (magic != kEventDrivenStateMagic)
+      throw Error("the checkpoint does not hold an event-driven run", "checkpoint", kResumeHint);
+    const auto version = r.get<std::uint32_t>();
+    if (version != kLayoutVersion)
+      throw Error(fmt::format("the checkpoint has event-driven layout {}, this version reads {}",
+                              version, kLayoutVersion),
+                  "checkpoint", "resume with the mesopart version that wrote it");
+    const std::string saved_shape = r.get_string();
+    if (saved_shape != shape)
+      throw Error(fmt::format("the checkpoint holds hard {}s, the input describes hard {}s",
+                              saved_shape, shape),
+                  "checkpoint", kResumeHint);
+    // The engine is loaded into a copy first, so a refused checkpoint changes nothing.
+    std::unique_ptr<HardSphereMD> spheres;
+    std::unique_ptr<HardPolyhedronMD> cubes;
+    if (cubes_) {
+      cubes = std::make_unique<HardPolyhedronMD>(*cubes_);
+      cubes->load_state(r);
+    } else {
+      spheres = std::make_unique<HardSphereMD>(*spheres_);
+      spheres->load_state(r);
+    }
+    ResumePoint p;
+    p.source = source;
+    p.sample = r.get<std::uint64_t>();
+    p.start = r.get<double>();
+    p.sample_every = r.get<double>();
+    p.rdf_every = r.get<std::uint64_t>();
+    p.msd_every = r.get<std::uint64_t>();
+    p.trajectory_every = r.get<std::uint64_t>();
+    p.last = r.get<EventDrivenSample>();
+    p.has_thermo = r.get<std::uint8_t>() != 0;
+    p.thermo_bytes = r.get<std::uint64_t>();
+    p.has_trajectory = r.get<std::uint8_t>() != 0;
+    p.trajectory_bytes = r.get<std::uint64_t>();
+    p.has_rdf = r.get<std::uint8_t>() != 0;
+    p.rdf = r.get_vector<unsigned char>();
+    p.has_msd = r.get<std::uint8_t>() != 0;
+    p.msd = r.get_vector<unsigned char>();
+    if (!r.at_end()) throw Error("the checkpoint has trailing data", "checkpoint", kResumeHint);
+    if (cubes)
+      cubes_ = std::move(cubes);
+    else
+      spheres_ = std::move(spheres);
+    resume_ = std::move(p);
+  } catch (const Error& e) {
+    throw Error(e.message(), source, e.hint());
+  }
+}
+
 EventDrivenSample EventDrivenSimulation::run(
     const EventDrivenSchedule& schedule,
     const std::function<void(std::uint64_t, std::uint64_t)>& progress) {
@@ -137,20 +251,51 @@ EventDrivenSample EventDrivenSimulation::run(
         "equilibrate >= 0",
         "event_driven");
   diffusion_.reset();
-  if (schedule.equilibrate > 0) run_until(time() + schedule.equilibrate);
-  reset_statistics();
+  checkpoints_.clear();
+  const std::uint64_t samples = sample_count(schedule);
+  const bool thermo_on = !schedule.thermo_path.empty();
+  const bool trajectory_on = schedule.trajectory_every > 0 && !schedule.trajectory_path.empty();
+  // A loaded checkpoint is used once: take it now.
+  const std::optional<ResumePoint> resume = std::move(resume_);
+  resume_.reset();
+  if (resume) {
+    const ResumePoint& p = *resume;
+    auto differs = [&](const std::string& what) {
+      throw Error(fmt::format("the checkpoint was written with other {} than the input sets", what),
+                  p.source, kResumeHint);
+    };
+    if (p.sample_every != schedule.sample_every) differs("sample_every");
+    if (p.rdf_every != schedule.rdf_every || p.has_rdf != (schedule.rdf_every > 0))
+      differs("rdf settings");
+    if (p.msd_every != schedule.msd_every || p.has_msd != (schedule.msd_every > 0))
+      differs("msd settings");
+    if (p.trajectory_every != schedule.trajectory_every || p.has_trajectory != trajectory_on)
+      differs("trajectory settings");
+    if (p.has_thermo != thermo_on) differs("thermo settings");
+    if (p.sample > samples)
+      throw Error(fmt::format("the checkpoint is at sample {}, past the end of the run ({} "
+                              "samples)",
+                              p.sample, samples),
+                  p.source, "raise [event_driven] time or --steps");
+  } else {
+    if (schedule.equilibrate > 0) run_until(time() + schedule.equilibrate);
+    reset_statistics();
+  }
 
   std::ofstream thermo;
-  if (!schedule.thermo_path.empty()) {
-    thermo.open(schedule.thermo_path);
+  if (thermo_on) {
+    if (resume) truncate_output(schedule.thermo_path, resume->thermo_bytes, resume->source);
+    thermo.open(schedule.thermo_path, resume ? std::ios::out | std::ios::app : std::ios::out);
     if (!thermo)
       throw Error(fmt::format("cannot open '{}' for writing", schedule.thermo_path), "output",
                   "check that the directory exists and is writable");
-    thermo << event_driven_thermo_header() << '\n';
+    if (!resume) thermo << event_driven_thermo_header() << '\n';
   }
   std::ofstream trajectory;
-  if (schedule.trajectory_every > 0 && !schedule.trajectory_path.empty()) {
-    trajectory.open(schedule.trajectory_path);
+  if (trajectory_on) {
+    if (resume) truncate_output(schedule.trajectory_path, resume->trajectory_bytes, resume->source);
+    trajectory.open(schedule.trajectory_path,
+                    resume ? std::ios::out | std::ios::app : std::ios::out);
     if (!trajectory)
       throw Error(fmt::format("cannot open '{}' for writing", schedule.trajectory_path), "output");
   }
@@ -162,11 +307,23 @@ EventDrivenSample EventDrivenSimulation::run(
   std::vector<std::int64_t> ids(size());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
   if (schedule.msd_every > 0) msd.emplace(MsdOrigins::single, true);
+  if (resume) {
+    try {
+      if (rdf) {
+        ByteReader in(resume->rdf);
+        rdf->load_state(in);
+      }
+      if (msd) {
+        ByteReader in(resume->msd);
+        msd->load_state(in);
+      }
+    } catch (const Error& e) {
+      throw Error(e.message(), resume->source, e.hint());
+    }
+  }
   const std::vector<int> species(size(), 0);
 
-  const double start = time();
-  const auto samples =
-      static_cast<std::uint64_t>(std::llround(schedule.duration / schedule.sample_every));
+  const double start = resume ? resume->start : time();
   auto observe = [&](std::uint64_t k) {
     if (rdf && k % schedule.rdf_every == 0) rdf->add_frame(box(), wrapped_centres(), species);
     if (msd && k % schedule.msd_every == 0)
@@ -174,9 +331,51 @@ EventDrivenSample EventDrivenSimulation::run(
     if (trajectory.is_open() && k % schedule.trajectory_every == 0)
       write_extxyz_frame(trajectory, frame());
   };
-  observe(0);
-  EventDrivenSample last = sample();
-  for (std::uint64_t k = 1; k <= std::max<std::uint64_t>(samples, 1); ++k) {
+  EventDrivenSample last;
+  // The whole run's position after sample k, written atomically. The engine's state is saved
+  // verbatim (nothing re-predicted), so writing a checkpoint never changes the run.
+  auto write_checkpoint_at = [&](std::uint64_t k) {
+    ByteWriter w;
+    w.put(kEventDrivenStateMagic);
+    w.put(kLayoutVersion);
+    w.put_string(has_cubes() ? "cube" : "sphere");
+    if (cubes_)
+      cubes_->save_state(w);
+    else
+      spheres_->save_state(w);
+    w.put<std::uint64_t>(k);
+    w.put(start);
+    w.put(schedule.sample_every);
+    w.put<std::uint64_t>(schedule.rdf_every);
+    w.put<std::uint64_t>(schedule.msd_every);
+    w.put<std::uint64_t>(schedule.trajectory_every);
+    w.put(last);
+    w.put<std::uint8_t>(thermo_on ? 1 : 0);
+    w.put<std::uint64_t>(thermo_on ? written_bytes(thermo, schedule.thermo_path) : 0);
+    w.put<std::uint8_t>(trajectory_on ? 1 : 0);
+    w.put<std::uint64_t>(trajectory_on ? written_bytes(trajectory, schedule.trajectory_path) : 0);
+    ByteWriter sub;
+    if (rdf) rdf->save_state(sub);
+    w.put<std::uint8_t>(rdf ? 1 : 0);
+    w.put_vector(sub.bytes());
+    ByteWriter sub_msd;
+    if (msd) msd->save_state(sub_msd);
+    w.put<std::uint8_t>(msd ? 1 : 0);
+    w.put_vector(sub_msd.bytes());
+    const std::string path = checkpoint_path_for(schedule.checkpoint_path, k);
+    write_checkpoint(path, w.bytes());
+    checkpoints_.push_back(path);
+  };
+
+  std::uint64_t first = 1;
+  if (resume) {
+    last = resume->last;
+    first = resume->sample + 1;
+  } else {
+    observe(0);
+    last = sample();
+  }
+  for (std::uint64_t k = first; k <= samples; ++k) {
     run_until(start + static_cast<double>(k) * schedule.sample_every);
     last = sample();
     reset_statistics();
@@ -188,10 +387,15 @@ EventDrivenSample EventDrivenSimulation::run(
           last.rotational_temperature, last.compressibility_factor, last.pressure,
           last.packing_fraction, last.collision_rate, last.cubatic_order);
     observe(k);
+    if (!schedule.checkpoint_path.empty() &&
+        ((schedule.checkpoint_every > 0 && k % schedule.checkpoint_every == 0) ||
+         (schedule.checkpoint_final && k == samples)))
+      write_checkpoint_at(k);
     if (progress) progress(k, samples);
   }
   check_no_overlaps();
   if (thermo.is_open()) thermo.flush();
+  if (trajectory.is_open()) trajectory.flush();
 
   // Distances in units of the body length: the RDF table's first column rescaled.
   if (rdf && !schedule.rdf_path.empty()) {

@@ -46,6 +46,12 @@ struct EventDrivenSchedule {
   double rdf_length = 1.0;  ///< the length r is measured in (sphere diameter, cube edge)
   std::optional<std::pair<double, double>> msd_fit;  ///< Einstein fit window (t_min, t_max)
   std::string thermo_path, trajectory_path, rdf_path, msd_path, msd_fit_path;
+  /// Checkpoints (written atomically): every this many samples (0: none) and, when
+  /// checkpoint_final, after the last sample. checkpoint_path may contain "{sample}" (or
+  /// "{step}"), replaced by the sample number; empty: none at all.
+  std::uint64_t checkpoint_every = 0;
+  bool checkpoint_final = false;
+  std::string checkpoint_path;
 };
 
 class EventDrivenSimulation {
@@ -79,20 +85,59 @@ class EventDrivenSimulation {
   /// radius edge/2, species "cube"), for the writers.
   System frame() const;
 
-  /// Runs the schedule, writing its files; `progress(done, total)` after every sample.
-  /// Returns the last sample.
+  /// Runs the schedule, writing its files (and checkpoints, when the schedule asks); after
+  /// load_state it continues the checkpointed run instead. `progress(done, total)` after every
+  /// sample (done counts from the start of the whole run). Returns the last sample.
   EventDrivenSample run(const EventDrivenSchedule& schedule,
                         const std::function<void(std::uint64_t, std::uint64_t)>& progress = {});
 
   /// The Einstein fit of the last run() with an msd_fit window, if it could be made.
   const std::optional<DiffusionFit>& diffusion() const { return diffusion_; }
 
+  // ---- checkpoints and resume ----
+  /// Reads a checkpoint that run() wrote (read_checkpoint: refuses a missing, foreign,
+  /// truncated or corrupt file) and loads it; see load_state.
+  void load_checkpoint(const std::string& path);
+  /// Loads a checkpoint payload into this simulation, which must have been built from the input
+  /// that wrote it: the engine state now (time() is the checkpoint's), and the run's position
+  /// (sample, start of the recorded window, analysis sums, output file sizes) for the next
+  /// run(), which then continues after that sample exactly as the uninterrupted run did —
+  /// no equilibration, the thermo and trajectory files cut back to their size at the
+  /// checkpoint and appended to. Throws Error, located at `source`, for a step-based
+  /// checkpoint, the other shape, or a different count, box, shape size or mass.
+  void load_state(const std::vector<unsigned char>& payload, const std::string& source);
+  /// The sample of the loaded checkpoint that the next run() continues after (none: run()
+  /// starts from the beginning).
+  std::optional<std::uint64_t> resumed_sample() const;
+  /// The checkpoint files the last run() wrote, in order.
+  const std::vector<std::string>& checkpoints_written() const { return checkpoints_; }
+  /// `pattern` with "{sample}" (or "{step}") replaced by `sample`.
+  static std::string checkpoint_path_for(const std::string& pattern, std::uint64_t sample);
+  /// The thermo rows of a schedule: round(duration / sample_every), at least 1.
+  static std::uint64_t sample_count(const EventDrivenSchedule& schedule);
+
  private:
+  /// Where a loaded checkpoint left the run (consumed by the next run()).
+  struct ResumePoint {
+    std::string source;
+    std::uint64_t sample = 0;
+    double start = 0.0;
+    double sample_every = 0.0;
+    std::uint64_t rdf_every = 0, msd_every = 0, trajectory_every = 0;
+    EventDrivenSample last;
+    bool has_thermo = false, has_trajectory = false;
+    std::uint64_t thermo_bytes = 0, trajectory_bytes = 0;
+    bool has_rdf = false, has_msd = false;
+    std::vector<unsigned char> rdf, msd;  ///< the accumulators' saved states
+  };
+
   System system_;  ///< spheres: the particles; cubes: unused
   std::unique_ptr<HardSphereMD> spheres_;
   std::unique_ptr<HardPolyhedronMD> cubes_;
   double edge_ = 0.0;
   std::optional<DiffusionFit> diffusion_;
+  std::optional<ResumePoint> resume_;
+  std::vector<std::string> checkpoints_;
 };
 
 /// The header of the event-driven thermo CSV.

@@ -7,15 +7,12 @@
 
 #include "mesopart/bodies/rigid_bodies.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/io/system_state.hpp"
 #include "mesopart/particles/kinetic.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
 
 namespace mesopart {
-
-namespace {
-constexpr std::uint32_t kStateMagic = 0x4d505331;  // "MPS1": Simulation state layout 1
-}
 
 Simulation::Simulation(System system) : system_(std::move(system)) {}
 
@@ -48,29 +45,28 @@ void Simulation::check_setup() const {
     throw Error(fmt::format("time step dt = {} must be > 0", system_.dt), "run.dt");
   for (std::size_t i = 0; i < p.n_local(); ++i) {
     if (!(p.mass[i] > 0))
-      throw Error(fmt::format("particle tag {} has mass {}: masses must be > 0", p.tag[i],
-                              p.mass[i]),
-                  "particles");
+      throw Error(
+          fmt::format("particle tag {} has mass {}: masses must be > 0", p.tag[i], p.mass[i]),
+          "particles");
     if (!(p.radius[i] >= 0))
-      throw Error(fmt::format("particle tag {} has radius {}: radii must be >= 0", p.tag[i],
-                              p.radius[i]),
-                  "particles");
+      throw Error(
+          fmt::format("particle tag {} has radius {}: radii must be >= 0", p.tag[i], p.radius[i]),
+          "particles");
     if (p.species[i] < 0 || p.species[i] >= std::max(1, system_.species.size()))
-      throw Error(fmt::format("particle tag {} has unknown species index {}", p.tag[i],
-                              p.species[i]),
-                  "particles");
+      throw Error(
+          fmt::format("particle tag {} has unknown species index {}", p.tag[i], p.species[i]),
+          "particles");
     for (int d = 0; d < 3; ++d) {
       if (!std::isfinite(p.x[i][d]) || !std::isfinite(p.v[i][d]))
-        throw Error(fmt::format("particle tag {} has a non-finite position or velocity",
-                                p.tag[i]),
+        throw Error(fmt::format("particle tag {} has a non-finite position or velocity", p.tag[i]),
                     "particles");
       if (!system_.box.periodic(d) &&
           (p.x[i][d] < system_.box.lo()[d] || p.x[i][d] >= system_.box.hi()[d]))
-        throw Error(fmt::format("particle tag {} at {} = {} lies outside the bounded box "
-                                "[{}, {})",
-                                p.tag[i], "xyz"[d], p.x[i][d], system_.box.lo()[d],
-                                system_.box.hi()[d]),
-                    "particles", "move it inside, enlarge the box or make the axis periodic");
+        throw Error(
+            fmt::format("particle tag {} at {} = {} lies outside the bounded box "
+                        "[{}, {})",
+                        p.tag[i], "xyz"[d], p.x[i][d], system_.box.lo()[d], system_.box.hi()[d]),
+            "particles", "move it inside, enlarge the box or make the axis periodic");
     }
   }
 }
@@ -104,8 +100,7 @@ void Simulation::setup() {
     const std::uint64_t builds = list_.builds();
     p.clear_ghosts();
     std::vector<Vec3> current(p.x.begin(), p.x.end());
-    std::copy(list_.reference_positions().begin(), list_.reference_positions().end(),
-              p.x.begin());
+    std::copy(list_.reference_positions().begin(), list_.reference_positions().end(), p.x.begin());
     // The box as it was at that build (a barostat rescales it about its centre since).
     Box build_box = system_.box;
     build_box.set_lengths(list_.reference_box_lengths());
@@ -191,8 +186,8 @@ void Simulation::check_displacements() const {
     for (int d = 0; d < 3; ++d)
       if (!system_.box.periodic(d) &&
           (p.x[i][d] < system_.box.lo()[d] || p.x[i][d] >= system_.box.hi()[d]))
-        throw Error(fmt::format("particle tag {} left the bounded box along {} ({} = {})",
-                                p.tag[i], "xyz"[d], "xyz"[d], p.x[i][d]),
+        throw Error(fmt::format("particle tag {} left the bounded box along {} ({} = {})", p.tag[i],
+                                "xyz"[d], "xyz"[d], p.x[i][d]),
                     fmt::format("step {}", system_.step),
                     "add walls on that axis, make it periodic, or reduce dt");
   }
@@ -328,7 +323,7 @@ ThermoSample Simulation::thermo() const {
 
 std::vector<unsigned char> Simulation::save_state() const {
   ByteWriter w;
-  w.put(kStateMagic);
+  w.put(kSimulationStateMagic);
   // Ghosts are not part of the state: save a ghost-free copy of the system.
   System copy = system_;
   copy.particles.clear_ghosts();
@@ -351,7 +346,13 @@ std::vector<unsigned char> Simulation::save_state() const {
 
 void Simulation::load_state(const std::vector<unsigned char>& bytes) {
   ByteReader r(bytes);
-  if (r.get<std::uint32_t>() != kStateMagic)
+  const auto magic = r.get<std::uint32_t>();
+  if (magic == kEventDrivenStateMagic)
+    throw Error(
+        "the checkpoint was written by an event-driven run (an input with "
+        "[event_driven]), not by this step-based input",
+        "checkpoint", "resume it with the [event_driven] input that wrote it");
+  if (magic != kSimulationStateMagic)
     throw Error("checkpoint holds an unknown simulation-state layout", "checkpoint");
   load_system(r, system_);
   const std::string integrator = r.get_string();
