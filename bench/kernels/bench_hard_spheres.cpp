@@ -1,5 +1,5 @@
 // Event-driven hard spheres: collisions per second of HardSphereMD at packing fraction 0.40
-// (unit diameter and mass, kT = 1) for N = 10^3, 10^4, 10^5. Set-up (random insertion at 0.30,
+// (unit diameter and mass, kT = 1) for N = 10^3 .. 10^6. Set-up (random insertion at 0.30,
 // Lubachevsky-Stillinger growth to 0.40, 2 collisions per sphere to relax) is untimed; each
 // iteration processes N collisions, with their cell crossings and queue compactions. With the
 // cell grid the cost per collision should grow only slowly with N (log N heap depth, cache).
@@ -46,6 +46,7 @@ BENCHMARK(BM_HardSphereCollisions)
     ->Arg(1'000)
     ->Arg(10'000)
     ->Arg(100'000)
+    ->Arg(1'000'000)
     ->Unit(benchmark::kMillisecond);
 
 }  // namespace
