@@ -37,12 +37,23 @@ def diffusion(msd):
     return d, np.std(parts, ddof=1) / math.sqrt(len(parts))
 
 
+def edge_of(work, name):
+    """The cube edge written in the run's input (make_inputs.py)."""
+    with open(os.path.join(work, "inputs", f"{name}.toml")) as f:
+        for line in f:
+            if line.startswith("edge ="):
+                return float(line.split("=")[1])
+    return 1.0
+
+
 def main():
     work = sys.argv[1]
     out = sys.argv[2] if len(sys.argv) > 2 else os.path.dirname(os.path.abspath(__file__))
     runs = ([("hard", "hard cubes, edge a (event-driven)"),
-             ("hard_extent_n3", "hard cubes, edge 2 N r_c of N = 3")] +
-            [(f"soft_n{n}", f"N = {n}") for n in (2, 3, 4, 5)])
+             ("hard_extent_n3", "hard cubes, edge 2 N r_c of N = 3"),
+             ("hard_b2_n3", "hard cubes, B2 of N = 3")] +
+            [(f"soft_n{n}", f"N = {n}") for n in (2, 3, 4, 5)] +
+            [(f"hard_b2_n{n}", None) for n in (2, 4, 5)])
     results = []
     d = {}
     fig, ax = plt.subplots(figsize=(7, 4.5))
@@ -52,15 +63,17 @@ def main():
             continue
         hard = name.startswith("hard")
         rdf = read(os.path.join(folder, "rdf.csv" if hard else "body_rdf.csv"))
-        if name == "hard_extent_n3":  # its r is in units of its own edge: back to a = 1
-            rdf["r_over_length"] = rdf["r_over_length"] * 6 * (143.58701 ** (-1.0 / 3.0))
+        if name != "hard" and hard:  # its r is in units of its own edge: back to a = 1
+            rdf["r_over_length"] = rdf["r_over_length"] * edge_of(work, name)
         msd = read(os.path.join(folder, "msd.csv" if hard else "body_msd.csv"))
         thermo = read(os.path.join(folder, "thermo.csv"))
         late = thermo["time"] >= thermo["time"][-1] * 0.25 + thermo["time"][0] * 0.75
         d[name] = diffusion(msd)
         style = (dict(color="k", lw=2) if name == "hard" else
-                 dict(color="k", lw=1.5, ls="--") if hard else dict(lw=1))
-        ax.plot(rdf["r_over_length"], rdf["g"], label=label, **style)
+                 dict(color="k", lw=1.5, ls="--") if name == "hard_extent_n3" else
+                 dict(color="0.45", lw=1.5, ls=":") if hard else dict(lw=1))
+        if label:
+            ax.plot(rdf["r_over_length"], rdf["g"], label=label, **style)
         peak = int(np.argmax(rdf["g"]))
         results.append((name, "D", *d[name]))
         results.append((name, "g(r) first peak height", rdf["g"][peak], float("nan")))
@@ -101,8 +114,23 @@ def main():
             dn, en = d["soft_n3"]
             results.append(("soft_n3", "D(N = 3) / D(hard cubes of edge 2 N r_c)", dn / de,
                             dn / de * math.hypot(en / dn, ee / de)))
+        # At equal effective size: each N against hard cubes with its second virial coefficient.
+        nb, ratio_b, err_b = [], [], []
+        for n in (2, 3, 4, 5):
+            key, ref = f"soft_n{n}", f"hard_b2_n{n}"
+            if key not in d or ref not in d:
+                continue
+            (dn, en), (db, eb) = d[key], d[ref]
+            nb.append(n)
+            ratio_b.append(dn / db)
+            err_b.append(dn / db * math.hypot(en / dn, eb / db))
+            results.append((key, "D(N) / D(hard cubes of equal B2)", ratio_b[-1], err_b[-1]))
         fig, ax = plt.subplots(figsize=(5, 4))
-        ax.errorbar(ns, ratio, yerr=err, marker="o", capsize=4)
+        ax.errorbar(ns, ratio, yerr=err, marker="o", capsize=4, label="hard cubes of edge a")
+        if nb:
+            ax.errorbar([n + 0.05 for n in nb], ratio_b, yerr=err_b, marker="s", capsize=4,
+                        label="hard cubes of equal B2")
+            ax.legend()
         ax.axhline(1.0, color="k", lw=0.8, ls="--")
         ax.set_xlabel("spheres per cube edge N")
         ax.set_ylabel("D(N) / D(hard cubes)")

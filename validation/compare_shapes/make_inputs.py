@@ -2,7 +2,10 @@
 """Writes the inputs of the soft-vs-hard cube comparison into a folder: hard cubes
 (event-driven) and cubes of N^3 fused spheres for N = 2..5, all 216 cubes of edge 1 and mass 1
 at the same packing fraction and kT, aligned simple-cubic start (the seed paper's Figs. 6-7).
-Usage: make_inputs.py OUTDIR [--phi 0.30] [--time 40] [--equilibrate 10]"""
+With --b2-edges E2,E3,E4,E5 it also writes hard_b2_nN.toml: hard cubes of edge E_N, the edge of
+the hard cube with the second virial coefficient of the N^3 soft cube (run.sh gets them from
+`mesopart shape cube --n N --second-virial`), at the same NUMBER density as the others.
+Usage: make_inputs.py OUTDIR [--phi 0.30] [--time 40] [--equilibrate 10] [--b2-edges ...]"""
 import argparse
 import math
 import os
@@ -20,6 +23,7 @@ def main():
     p.add_argument("--phi", type=float, default=0.30)
     p.add_argument("--time", type=float, default=40.0)
     p.add_argument("--equilibrate", type=float, default=10.0)
+    p.add_argument("--b2-edges", default="")
     a = p.parse_args()
     os.makedirs(a.outdir, exist_ok=True)
     sample = 0.1
@@ -44,18 +48,23 @@ bins = 125
 [event_driven.msd]
 every = 1
 """)
-    # The same hard cubes with the edge of the N = 3 soft cube's outer extent, 2 N r_c (the
-    # face-to-face distance of two touching blackberry cubes), at the same number density.
-    edge3 = 6 * sphere_radius(3)
-    with open(os.path.join(a.outdir, "hard_extent_n3.toml"), "w") as f:
-        f.write(f"""[system]
+    # Hard cubes of another edge at the same number density: the N = 3 soft cube's outer
+    # extent, 2 N r_c (the face-to-face distance of two touching blackberry cubes), and the
+    # edges with the soft cubes' second virial coefficients.
+    larger = {"hard_extent_n3": 6 * sphere_radius(3)}
+    if a.b2_edges:
+        for n, e in zip((2, 3, 4, 5), a.b2_edges.split(",")):
+            larger[f"hard_b2_n{n}"] = float(e)
+    for name, edge in larger.items():
+        with open(os.path.join(a.outdir, f"{name}.toml"), "w") as f:
+            f.write(f"""[system]
 seed = 216
 
 [event_driven]
 shape = "cube"
 count = 216
-edge = {edge3:.9g}
-packing_fraction = {a.phi * edge3 ** 3:.9g}
+edge = {edge:.9g}
+packing_fraction = {a.phi * edge ** 3:.9g}
 temperature = 1.0
 equilibrate = {a.equilibrate}
 time = {a.time}
@@ -63,7 +72,7 @@ sample_every = {sample}
 
 [event_driven.rdf]
 every = 5
-r_max = {2.5 / edge3:.9g}
+r_max = {2.5 / edge:.9g}
 bins = 125
 
 [event_driven.msd]

@@ -2,8 +2,9 @@
 # The soft-vs-hard comparison of the seed paper's Figs. 6 and 7: 216 hard polyhedral cubes
 # (event-driven, exact) and 216 cubes of N^3 fused soft spheres (N = 2..5, r^-25 repulsion,
 # Berendsen kT = 1, tau = 5, dt = 0.001) at the same packing fraction and temperature, from the
-# same aligned lattice start; analyse.py writes results.csv, rdf.png (centre-of-mass g(r)
-# against r/a, hard and N = 2..5) and mobility.png (D(N) / D(hard cubes) against N).
+# same aligned lattice start, and hard cubes with the soft cubes' second virial coefficients at
+# the same number density; analyse.py writes results.csv, rdf.png (centre-of-mass g(r) against
+# r/a) and mobility.png (D(N) / D(hard cubes) against N, at equal edge and at equal B2).
 # Usage: validation/compare_shapes/run.sh   (MESOPART, WORK, PHI, TIME, EQUILIBRATE to change;
 #   defaults build/bin/mesopart, out/compare_shapes, 0.30, 40, 10: ~6 min on one core, two runs
 #   at a time)
@@ -16,10 +17,22 @@ if [[ ! -x "$mesopart" ]]; then
   echo "run.sh: no mesopart binary at $mesopart (build it, or set MESOPART=...)" >&2
   exit 2
 fi
+# The hard-cube edge with each soft cube's second virial coefficient (the soft pair of
+# make_inputs.py: sigma = 2 r_c, cut-off 1.5 sigma, kT = eps).
+edges=""
+for n in 2 3 4 5; do
+  sigma=$(/usr/bin/python3 -c "import math; n=$n; print(2*((2*(n-1))**3+4*math.pi/3*(3*n*n-3*n+1))**(-1/3))")
+  e=$("$mesopart" shape cube --n "$n" --second-virial --samples 400000 \
+        --cutoff "$(/usr/bin/python3 -c "print(1.5*$sigma)")" | sed -n 's/.*hard cube of edge \([0-9.]*\).*/\1/p')
+  echo "run.sh: N = $n: B2-equivalent hard-cube edge $e"
+  edges="${edges:+$edges,}$e"
+done
 /usr/bin/python3 "$here/make_inputs.py" "$work/inputs" --phi "${PHI:-0.30}" \
-  --time "${TIME:-40}" --equilibrate "${EQUILIBRATE:-10}"
+  --time "${TIME:-40}" --equilibrate "${EQUILIBRATE:-10}" --b2-edges "$edges"
 run() { "$mesopart" run "$work/inputs/$1.toml" --threads 1 --output-dir "$work/$1" --quiet; }
 run soft_n5 & run hard & wait
-run soft_n4 & run soft_n3 & run soft_n2 & wait
-run hard_extent_n3
+run soft_n4 & run soft_n3 & wait
+run soft_n2 & run hard_extent_n3 & wait
+run hard_b2_n2 & run hard_b2_n3 & wait
+run hard_b2_n4 & run hard_b2_n5 & wait
 /usr/bin/python3 "$here/analyse.py" "$work" "$here"
