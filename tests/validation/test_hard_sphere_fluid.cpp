@@ -52,8 +52,9 @@ TEST(HardSphereFluid, EquationOfStateMatchesCarnahanStarling) {
   // correlation time) per density. Measured (this machine, 2026-12): see the printed table.
   // CS itself lies ~0.3% below the exact Z at 0.3-0.4, so 1% leaves room for that, the O(1/N)
   // finite-size shift and 3 standard errors, which are asserted to be below 0.5% of Z.
-  // Measured: eta 0.20 Z = 2.4067(13) (CS 2.4062, +0.02%), 0.30 3.9766(36) (3.9738, +0.07%),
-  // 0.40 6.9388(77) (6.9259, +0.19%), 0.45 9.3967(100) (9.3847, +0.13%).
+  // Measured (engine in cell order, 2026-12-12): eta 0.20 Z = 2.4095(13) (CS 2.4062, +0.13%),
+  // 0.30 3.9807(30) (3.9738, +0.17%), 0.40 6.9375(61) (6.9259, +0.17%), 0.45 9.4090(101)
+  // (9.3847, +0.26%).
   constexpr std::size_t n = 1000;
   constexpr int blocks = 25;
   constexpr std::uint64_t per_block = 40'000;
@@ -112,7 +113,7 @@ TEST(HardSphereFluid, BinaryMixtureEquationOfStateMatchesBmcsl) {
   // such moderate size ratios (Jackson, Rowlinson & van Swol, J. Phys. Chem. 91, 4907, 1987;
   // Barosova et al., Mol. Phys. 87, 423, 1996), a little low like CS, so 1% holds that, the
   // O(1/N) shift and 3 standard errors (asserted below 0.5% of Z). Measured (2026-12-12):
-  // eta 0.30 Z = 3.5151(43) (BMCSL 3.5058, +0.26%), 0.40 5.9523(75) (5.9305, +0.37%).
+  // eta 0.30 Z = 3.5121(43) (BMCSL 3.5058, +0.18%), 0.40 5.9501(78) (5.9305, +0.33%).
   constexpr std::size_t n = 1000;
   constexpr int blocks = 20;
   for (const double eta : {0.3, 0.4}) {
@@ -158,7 +159,9 @@ TEST(HardSphereFluid, SelfDiffusionMatchesSpeedyAtNOf500AtTwoPackingFractions) {
   // system, D_inf = D_N + 2.837 kT / (6 pi eta_s L), is printed, with the Enskog shear viscosity
   // eta_s / eta_0 = 1/g + 0.8 (4 phi) + 0.761 (4 phi)^2 g, eta_0 = (5/16) sqrt(m kT / pi) /
   // sigma^2, g = (1 - phi/2)/(1 - phi)^3 (we have no measured viscosity). Measured at N = 500:
-  // phi = 0.30: D = 0.1834(19), Speedy 0.1825 (+0.5%); phi = 0.40: 0.0787(5), Speedy 0.0788. At
+  // phi = 0.30: D = 0.1855(24), Speedy 0.1825 (+1.7%); phi = 0.40: 0.0804(7), Speedy 0.0788
+  // (+2.1%) (before the engine kept its particles in cell order, a round-off-level change of
+  // the trajectories: 0.1834(19) and 0.0787(5), so the spread is statistical). At
   // N = 1000, phi = 0.30 gave 0.1883(18): +0.0049, Yeh-Hummer with Enskog eta_s predicts +0.0045.
   // D from the Einstein fit of the MSD (all time origins, drift removed) over lags 2..12 in each
   // of 5 independent stretches of t = 40; the error is the spread of the 5. Tolerance 5%:

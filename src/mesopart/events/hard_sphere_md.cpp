@@ -10,6 +10,7 @@
 #include "mesopart/core/bytes.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/events/engine_state.hpp"
+#include "mesopart/particles/spatial_sort.hpp"
 
 namespace mesopart {
 
@@ -62,6 +63,10 @@ HardSphereMD::HardSphereMD(const System& system, HardSphereOptions options)
   image_.assign(p.image.begin(), p.image.begin() + static_cast<std::ptrdiff_t>(n));
   mass_.assign(p.mass.begin(), p.mass.begin() + static_cast<std::ptrdiff_t>(n));
   tag_.assign(p.tag.begin(), p.tag.begin() + static_cast<std::ptrdiff_t>(n));
+  system_tag_ = tag_;
+  order_.resize(n);
+  rank_.resize(n);
+  for (std::uint32_t i = 0; i < n; ++i) order_[i] = rank_[i] = i;
   counter_.assign(n, 0);
   next_crossing_.assign(n, kInfinity);
   growth_start_ = time_;
@@ -137,11 +142,43 @@ void HardSphereMD::rebuild(double min_width) {
                                 "(box length {}); the cell grid needs at least 3",
                                 cells[d], min_width, "xyz"[d], box_.length(d)),
                     kWhere, "use a box at least 3 diameters long, or allow_fewer_than_3_cells");
-  for (std::uint32_t i = 0; i < size(); ++i) {
-    box_.wrap(flight_[i].x, image_[i]);
-    grid_.insert(i, grid_.coordinate_of(flight_[i].x));
-  }
+  for (std::uint32_t i = 0; i < size(); ++i) box_.wrap(flight_[i].x, image_[i]);
+  sort_by_cell();
+  for (std::uint32_t i = 0; i < size(); ++i) grid_.insert(i, grid_.coordinate_of(flight_[i].x));
   predict_all();
+}
+
+namespace {
+
+template <class T>
+void permute(std::vector<T>& values, const std::vector<std::uint32_t>& by) {
+  std::vector<T> out(values.size());
+  for (std::size_t k = 0; k < by.size(); ++k) out[k] = values[by[k]];
+  values = std::move(out);
+}
+
+}  // namespace
+
+void HardSphereMD::sort_by_cell() {
+  const std::size_t n = size();
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const CellCoord c = grid_.coordinate_of(flight_[i].x);
+    key[i] = morton_key({static_cast<std::uint32_t>(c[0]), static_cast<std::uint32_t>(c[1]),
+                         static_cast<std::uint32_t>(c[2])});
+  }
+  std::vector<std::uint32_t> by(n);
+  for (std::uint32_t i = 0; i < n; ++i) by[i] = i;
+  std::stable_sort(by.begin(), by.end(),
+                   [&](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  permute(flight_, by);
+  permute(image_, by);
+  permute(mass_, by);
+  permute(tag_, by);
+  permute(counter_, by);
+  permute(next_crossing_, by);
+  permute(order_, by);
+  for (std::uint32_t k = 0; k < n; ++k) rank_[order_[k]] = k;
 }
 
 void HardSphereMD::predict_all() {
@@ -428,7 +465,8 @@ double HardSphereMD::packing_fraction() const {
 
 std::vector<Vec3> HardSphereMD::unwrapped_positions() const {
   std::vector<Vec3> out(size());
-  for (std::size_t i = 0; i < size(); ++i) out[i] = box_.unwrap(position_at(i, time_), image_[i]);
+  for (std::size_t k = 0; k < size(); ++k)
+    out[order_[k]] = box_.unwrap(position_at(k, time_), image_[k]);
   return out;
 }
 
@@ -438,18 +476,19 @@ void HardSphereMD::write_to(System& system) const {
     throw Error(fmt::format("the System holds {} particles, the engine {}", p.n_local(), size()),
                 kWhere, "write back into the System the engine was built from");
   p.clear_ghosts();
-  for (std::size_t i = 0; i < size(); ++i) {
-    if (p.tag[i] != tag_[i])
+  for (std::size_t k = 0; k < size(); ++k) {
+    const std::size_t i = order_[k];
+    if (p.tag[i] != tag_[k])
       throw Error(fmt::format("particle {} has tag {} in the System but {} in the engine", i,
-                              p.tag[i], tag_[i]),
+                              p.tag[i], tag_[k]),
                   kWhere, "do not reorder the System while the engine runs");
-    Vec3 x = position_at(i, time_);
-    Image image = image_[i];
+    Vec3 x = position_at(k, time_);
+    Image image = image_[k];
     box_.wrap(x, image);
     p.x[i] = x;
     p.image[i] = image;
-    p.v[i] = flight_[i].v;
-    p.radius[i] = radius_at(i, time_);
+    p.v[i] = flight_[k].v;
+    p.radius[i] = radius_at(k, time_);
   }
   system.box = box_;
   system.time = time_;
@@ -516,7 +555,7 @@ double HardSphereMD::pressure() const {
 
 namespace {
 
-constexpr const char* kStateTag = "HardSphereMD/1";
+constexpr const char* kStateTag = "HardSphereMD/2";  // 2: with the cell order
 using engine_state::check_box;
 using engine_state::kResumeHint;
 using engine_state::save_box;
@@ -539,6 +578,7 @@ void HardSphereMD::save_state(ByteWriter& out) const {
   out.put_vector(image_);
   out.put_vector(mass_);
   out.put_vector(tag_);
+  out.put_vector(order_);
   out.put_vector(counter_);
   out.put_vector(next_crossing_);
   out.put(growth_start_);
@@ -582,21 +622,31 @@ void HardSphereMD::load_state(ByteReader& in) {
   auto image = in.get_vector<Image>();
   auto mass = in.get_vector<double>();
   auto tag = in.get_vector<std::int64_t>();
+  auto order = in.get_vector<std::uint32_t>();
   auto counter = in.get_vector<std::uint32_t>();
   auto next_crossing = in.get_vector<double>();
   if (image.size() != size() || mass.size() != size() || tag.size() != size() ||
-      counter.size() != size() || next_crossing.size() != size())
+      order.size() != size() || counter.size() != size() || next_crossing.size() != size())
     throw Error("the checkpoint's per-sphere lists have the wrong length", "checkpoint",
                 "the checkpoint is corrupt or from another version");
-  for (std::size_t i = 0; i < size(); ++i) {
-    if (tag[i] != tag_[i])
+  // The checkpoint's cell order may differ from this engine's: compare sphere by System index.
+  std::vector<std::uint32_t> rank(size(), std::numeric_limits<std::uint32_t>::max());
+  for (std::uint32_t k = 0; k < size(); ++k) {
+    if (order[k] >= size() || rank[order[k]] != std::numeric_limits<std::uint32_t>::max())
+      throw Error("the checkpoint's sphere order is not a permutation", "checkpoint",
+                  "the checkpoint is corrupt or from another version");
+    rank[order[k]] = k;
+  }
+  for (std::size_t k = 0; k < size(); ++k) {
+    const std::uint32_t i = order[k], mine = rank_[i];
+    if (tag[k] != tag_[mine])
       throw Error(fmt::format("sphere {} has tag {} in the checkpoint but {} in the input", i,
-                              tag[i], tag_[i]),
+                              tag[k], tag_[mine]),
                   "checkpoint", kResumeHint);
-    if (mass[i] != mass_[i])
+    if (mass[k] != mass_[mine])
       throw Error(fmt::format("sphere {} (tag {}) has mass {:.17g} in the checkpoint but {:.17g} "
                               "in the input",
-                              i, tag[i], mass[i], mass_[i]),
+                              i, tag[k], mass[k], mass_[mine]),
                   "checkpoint", kResumeHint);
   }
   const double growth_start = in.get<double>();
@@ -615,6 +665,10 @@ void HardSphereMD::load_state(ByteReader& in) {
   time_ = time;
   flight_ = std::move(flight);
   image_ = std::move(image);
+  mass_ = std::move(mass);
+  tag_ = std::move(tag);
+  order_ = std::move(order);
+  rank_ = std::move(rank);
   counter_ = std::move(counter);
   next_crossing_ = std::move(next_crossing);
   growth_start_ = growth_start;

@@ -110,10 +110,12 @@ class HardSphereMD {
   const Box& box() const { return box_; }
   /// Packing fraction sum (4/3) pi r_i^3 / V with the radii at time().
   double packing_fraction() const;
-  double radius(std::size_t i) const { return radius_at(i, time_); }
+  /// Radius of the System's particle i (array order of the System the engine was built from).
+  double radius(std::size_t i) const { return radius_at(rank_[i], time_); }
   /// Unwrapped positions x_i + image_i * L at time() (for the MSD), in array (System) order.
   std::vector<Vec3> unwrapped_positions() const;
-  const std::vector<std::int64_t>& tags() const { return tag_; }
+  /// Tags in array (System) order.
+  const std::vector<std::int64_t>& tags() const { return system_tag_; }
   /// Copies positions at time() (wrapped into the box, image counters updated), velocities,
   /// radii and the clock into `system`, whose locals must be the ones this engine was built
   /// from (same count and tags in the same order).
@@ -180,8 +182,12 @@ class HardSphereMD {
     return flight_[i].x + (t - flight_[i].t_last) * flight_[i].v;
   }
   void advance(std::uint32_t i, double t);
-  /// Rebuilds the grid for cells at least `min_width` wide and re-predicts every event.
+  /// Rebuilds the grid for cells at least `min_width` wide, puts the particles in cell order
+  /// and re-predicts every event.
   void rebuild(double min_width);
+  /// Reorders every per-particle array (and order_, rank_) by the grid cell of the particle
+  /// (Morton order of the cells; stable, so deterministic). The grid must be reset, not filled.
+  void sort_by_cell();
   void predict_all();
   /// Schedules i's collisions with the particles in the 27 neighbouring (cell, image)s that
   /// come before both partners' next crossings (so predict_crossing(i) first); skips `exclude`.
@@ -216,6 +222,12 @@ class HardSphereMD {
   std::vector<Image> image_;
   std::vector<double> mass_;
   std::vector<std::int64_t> tag_;
+  // The engine keeps its particles in cell order (sorted at every rebuild), so that the
+  // neighbours a prediction visits lie close in memory: at 10^6 spheres this made collisions
+  // ~1.6x faster than the System's (random insertion) order. order_[k] is the System index of
+  // engine particle k, rank_ its inverse; system_tag_ the tags in System order.
+  std::vector<std::uint32_t> order_, rank_;
+  std::vector<std::int64_t> system_tag_;
   std::vector<std::uint32_t> counter_;  ///< bumped when the trajectory or the cell changes
   std::vector<double> next_crossing_;   ///< time of the scheduled cell crossing
   double growth_start_ = 0.0;

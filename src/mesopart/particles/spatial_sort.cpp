@@ -26,11 +26,11 @@ std::uint64_t spread_bits(std::uint64_t v) {
   return v;
 }
 
+}  // namespace
+
 std::uint64_t morton_key(const std::array<std::uint32_t, 3>& c) {
   return spread_bits(c[0]) | spread_bits(c[1]) << 1 | spread_bits(c[2]) << 2;
 }
-
-}  // namespace
 
 std::vector<std::uint32_t> spatial_sort_order(const ParticleData& p, const Box& box,
                                               double cell_size) {

@@ -3,6 +3,7 @@
 // and the neighbour loops read nearby cache lines. Apply it with ParticleData::permute_local
 // (no ghosts may exist then; rebuild ghosts and neighbour lists afterwards).
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -10,6 +11,9 @@
 #include "mesopart/particles/particle_data.hpp"
 
 namespace mesopart {
+
+/// Morton (Z-order) key of a cell: the low 21 bits of the three coordinates interleaved.
+std::uint64_t morton_key(const std::array<std::uint32_t, 3>& cell);
 
 /// New order of the locals: new index k holds old index order[k]. Cells of side >= cell_size
 /// (at most 2^21 per axis) are ordered along a Morton curve; inside a cell the particles keep

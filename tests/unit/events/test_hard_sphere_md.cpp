@@ -303,6 +303,40 @@ TEST(HardSphereMD, WritesBackIntoTheSystemForWritersAndAnalyses) {
   EXPECT_NEAR(again.kinetic_energy(), md.kinetic_energy(), 1e-12 * md.kinetic_energy());
 }
 
+TEST(HardSphereMD, KeepsItsCellOrderInsideAndTheSystemOrderOutside) {
+  // The engine sorts its particles by cell; everything it hands out is in the System's order.
+  // A binary mixture tells particles apart by radius and mass; a free flight (time 0.05, a
+  // fraction of a collision time) is checked against x + v t for the spheres that did not
+  // collide.
+  System s = random_fluid(400, 0.3, 41, 0.3);
+  const System start = s;
+  HardSphereMD md(s);
+  std::vector<bool> collided(400, false);
+  std::vector<std::size_t> index_of_tag(1000, 0);
+  for (std::size_t i = 0; i < 400; ++i)
+    index_of_tag[static_cast<std::size_t>(s.particles.tag[i])] = i;
+  md.set_collision_observer([&](const CollisionRecord& c) {
+    collided[index_of_tag[static_cast<std::size_t>(c.tag_a)]] = true;
+    collided[index_of_tag[static_cast<std::size_t>(c.tag_b)]] = true;
+  });
+  md.run_until(0.05);
+  ASSERT_EQ(md.tags().size(), 400u);
+  const auto u = md.unwrapped_positions();
+  md.write_to(s);
+  int free_flights = 0;
+  for (std::size_t i = 0; i < 400; ++i) {
+    EXPECT_EQ(md.tags()[i], start.particles.tag[i]);
+    EXPECT_EQ(md.radius(i), start.particles.radius[i]);
+    EXPECT_EQ(s.particles.mass[i], start.particles.mass[i]);
+    if (collided[i]) continue;
+    ++free_flights;
+    EXPECT_EQ(s.particles.v[i], start.particles.v[i]);
+    EXPECT_NEAR(norm(u[i] - (start.particles.x[i] + 0.05 * start.particles.v[i])), 0.0, 1e-12);
+  }
+  EXPECT_GT(free_flights, 50);
+  EXPECT_LT(free_flights, 350);
+}
+
 // ---- bad input ----
 
 std::string error_of(const std::function<void()>& f) {
