@@ -15,6 +15,10 @@
 
 namespace mesopart {
 
+namespace {
+constexpr std::uint64_t kOverlapCheckEvery = 10;
+}  // namespace
+
 EventDrivenSimulation::EventDrivenSimulation(System system, HardSphereOptions options)
     : system_(std::move(system)), spheres_(std::make_unique<HardSphereMD>(system_, options)) {}
 
@@ -387,10 +391,15 @@ EventDrivenSample EventDrivenSimulation::run(
           last.rotational_temperature, last.compressibility_factor, last.pressure,
           last.packing_fraction, last.collision_rate, last.cubatic_order);
     observe(k);
-    if (!schedule.checkpoint_path.empty() &&
+    const bool checkpoint_due =
+        !schedule.checkpoint_path.empty() &&
         ((schedule.checkpoint_every > 0 && k % schedule.checkpoint_every == 0) ||
-         (schedule.checkpoint_final && k == samples)))
-      write_checkpoint_at(k);
+         (schedule.checkpoint_final && k == samples));
+    // A missed collision shows as an overlap: look every kOverlapCheckEvery samples (an O(N)
+    // pass, small next to the collisions of 10 samples) and before every checkpoint, so that a
+    // checkpoint never holds a broken state. The check reads the state, it changes nothing.
+    if (k % kOverlapCheckEvery == 0 || checkpoint_due) check_no_overlaps();
+    if (checkpoint_due) write_checkpoint_at(k);
     if (progress) progress(k, samples);
   }
   check_no_overlaps();
