@@ -13,6 +13,10 @@
 #include "mesopart/core/error.hpp"
 #include "mesopart/interactions/row_sums.hpp"
 
+#ifdef MESOPART_HAVE_OPENMP
+#include <omp.h>
+#endif
+
 namespace mesopart {
 
 GranularPair::GranularPair(ContactSettings settings, std::vector<GranularMaterial> materials,
@@ -85,10 +89,34 @@ namespace {
 // layer instead of per row: the batches of the contact loop run across the rows of a layer,
 // so they need to know where a layer ends. Same phases, same layers per thread, same order
 // within a layer: race-free and bit-identical for any thread count.
+//
+// On one thread the layers go in a wavefront instead of three sweeps (0, 3, 6, ... then 1, 4,
+// ... then 2, 5, ...): 0, 3, 1, 6, 4, 2, 9, 7, 5, ... A row of layer L touches only particles
+// of layers L-1..L+1, so a particle's force and torque get their contributions from at most
+// three layers, any two of them at most 2 apart; the wavefront keeps the phased order of every
+// two layers at most 2 apart (L % 3 == 0 before 1 before 2), hence every particle gets its
+// contributions in the same order, and the same bits, as under the phases. What changes is
+// the memory traffic: the phases sweep all the particle data three times per evaluation (each
+// phase touches every layer once), the wavefront once, through a window of 7 layers that
+// stays in the cache.
 template <class VisitLayer>
 void for_each_layer_in_phases(const NeighborList& list, VisitLayer&& visit_layer) {
   const auto& start = list.layer_start();
   const std::size_t n_layers = list.n_layers();
+  bool one_thread = list.rows() < kParallelMinimum;
+#ifdef MESOPART_HAVE_OPENMP
+  one_thread = one_thread || omp_get_max_threads() == 1;
+#endif
+  if (one_thread) {
+    for (std::size_t m = 0, done = 0; done < n_layers; ++m)
+      for (const std::size_t back : {0, 2, 4}) {  // phase 0, 1, 2
+        if (3 * m < back || 3 * m - back >= n_layers) continue;
+        const std::size_t layer = 3 * m - back;
+        visit_layer(layer, start[layer], start[layer + 1]);
+        ++done;
+      }
+    return;
+  }
   for (std::size_t phase = 0; phase < 3; ++phase) {
 #pragma omp parallel for schedule(dynamic, 1) if (list.rows() >= kParallelMinimum)
     for (std::size_t layer = phase; layer < n_layers; layer += 3)
