@@ -68,7 +68,14 @@ void GranularPair::compute(System& system, const NeighborList& list, const Force
     throw Error(
         fmt::format("granular tangential contacts need a time step dt > 0 (got {})", system.dt),
         "run.dt");
+  const bool half = list.storage() == NeighborStorage::half;
+  if (work_valid_ &&
+      (!half || list.builds() != work_builds_ || list.n_pairs() != work_xi_.size())) {
+    store_work_history();  // the list changed: history_ remaps by tag pair from current values
+    work_valid_ = false;
+  }
   history_.sync(system.particles, list);
+  if (half && !work_valid_) load_work_history(list);
   recorded_ = flags.contact_forces;
   if (recorded_) {
     last_fn_.resize(list.n_pairs());
@@ -126,6 +133,36 @@ void for_each_layer_in_phases(const NeighborList& list, VisitLayer&& visit_layer
 
 }  // namespace
 
+void GranularPair::load_work_history(const NeighborList& list) {
+  const auto& rows = list.layer_rows();
+  const auto& offsets = list.offsets();
+  const std::uint32_t* nbr = list.flat().data();
+  const Vec3* xi = history_.data();
+  work_start_.resize(rows.size() + 1);
+  work_nbr_.resize(list.n_pairs());
+  work_entry_.resize(list.n_pairs());
+  work_xi_.resize(list.n_pairs());
+  std::uint32_t w = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    work_start_[r] = w;
+    const std::uint32_t i = rows[r];
+    for (std::uint32_t k = offsets[i]; k < offsets[i + 1]; ++k, ++w) {
+      work_nbr_[w] = nbr[k];
+      work_entry_[w] = k;
+      work_xi_[w] = xi[k];
+    }
+  }
+  work_start_[rows.size()] = w;
+  work_valid_ = true;
+  work_builds_ = list.builds();
+}
+
+void GranularPair::store_work_history() const {
+  if (!work_valid_) return;
+  Vec3* xi = history_.data();
+  for (std::size_t w = 0; w < work_xi_.size(); ++w) xi[work_entry_[w]] = work_xi_[w];
+}
+
 void GranularPair::set_batch_isa(BatchIsa isa) {
   if (!batch_isa_available(isa))
     throw Error("this CPU cannot run the requested contact kernel", "pair.granular",
@@ -146,7 +183,11 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   const int* species = p.species.data();
   Vec3* f = p.f.data();
   Vec3* torque = p.torque.data();
-  Vec3* history = history_.data();
+  // The histories and neighbour indices the gather reads: the working copy (layer order) for
+  // a half list, the list's own for a full one (whose rows go in index order anyway).
+  const bool half = list.storage() == NeighborStorage::half;
+  Vec3* history = half ? work_xi_.data() : history_.data();
+  const std::uint32_t* const entry_of = half ? work_entry_.data() : nullptr;
   double* fn_out = last_fn_.data();
   Vec3* ft_out = last_ft_.data();
   const auto& offsets = list.offsets();
@@ -171,7 +212,9 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   // listed pair is written to the next free lane, which only a touching pair keeps (~1 listed
   // pair in 8 does not touch, too many for the branch predictor). The lane count lives in a
   // local, not in the batch, so that it is not a store-to-load chain through memory.
-  auto gather_row = [&](auto general, std::size_t i, ContactBatch& b, auto&& flush) {
+  // Row i's entries are nbr_w[w0 ..) and history[w0 ..), as many as the list's row i.
+  auto gather_row = [&](auto general, std::size_t i, std::uint32_t w0, const std::uint32_t* nbr_w,
+                        ContactBatch& b, auto&& flush) {
     constexpr bool kGeneral = decltype(general)::value;
     const Vec3* const xs = x;
     const Vec3* const vs = v;
@@ -186,8 +229,8 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
     const double mi_eff = frozen_i ? 0.0 : ms[i];
     const auto row = static_cast<std::uint32_t>(i);
     int n = b.count;
-    for (std::uint32_t k = offsets[i], k_end = offsets[i + 1]; k < k_end; ++k) {
-      const std::uint32_t j = nbr[k];
+    for (std::uint32_t k = w0, k_end = w0 + (offsets[i + 1] - offsets[i]); k < k_end; ++k) {
+      const std::uint32_t j = nbr_w[k];
       const Vec3 d = pos_i - xs[j];
       const double r2 = norm2(d);
       const double rj = rs[j];
@@ -228,11 +271,12 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   };
   const bool general = ns > 1 || std::any_of(frozen_flag_.begin(), frozen_flag_.end(),
                                              [](unsigned char c) { return c != 0; });
-  auto gather = [&](std::size_t i, ContactBatch& b, auto&& flush) {
+  auto gather = [&](std::size_t i, std::uint32_t w0, const std::uint32_t* nbr_w, ContactBatch& b,
+                    auto&& flush) {
     if (general)
-      gather_row(std::true_type{}, i, b, flush);
+      gather_row(std::true_type{}, i, w0, nbr_w, b, flush);
     else
-      gather_row(std::false_type{}, i, b, flush);
+      gather_row(std::false_type{}, i, w0, nbr_w, b, flush);
   };
   // What every contact of an evaluated batch stores whatever the list: the history and, on
   // the steps an observer asks for them, the forces contacts() reports (storing them every
@@ -241,12 +285,13 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
     const std::uint32_t k = b.entry[l];
     if (advance) history[k] = {b.xix[l], b.xiy[l], b.xiz[l]};
     if (record) {
-      fn_out[k] = b.fn[l];
-      ft_out[k] = {b.ftx[l], b.fty[l], b.ftz[l]};
+      const std::uint32_t e = entry_of ? entry_of[k] : k;  // the list entry
+      fn_out[e] = b.fn[l];
+      ft_out[e] = {b.ftx[l], b.fty[l], b.ftz[l]};
     }
   };
 
-  if (list.storage() == NeighborStorage::half) {
+  if (half) {
     // Newton's third law: each pair once, added to i and subtracted from j, in list order.
     std::vector<ForceTally> layer_tally(want_tally ? list.n_layers() : 0);
     const auto& rows = list.layer_rows();
@@ -289,7 +334,10 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
       };
       ContactBatch batch;  // uninitialised: only lanes [0, count) are ever read
       batch.count = 0;
-      for (std::uint32_t r = begin; r < end; ++r) gather(rows[r], batch, flush);
+      const std::uint32_t* const work_start = work_start_.data();
+      const std::uint32_t* const work_nbr = work_nbr_.data();
+      for (std::uint32_t r = begin; r < end; ++r)
+        gather(rows[r], work_start[r], work_nbr, batch, flush);
       if (batch.count > 0) flush(batch);
       close_row();
     });
@@ -317,7 +365,7 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
     };
     ContactBatch batch;
     batch.count = 0;
-    gather(i, batch, flush);
+    gather(i, offsets[i], nbr, batch, flush);
     if (batch.count > 0) flush(batch);
     f[i] += fi;
     torque[i] += ti;

@@ -64,8 +64,8 @@ class GranularPair final : public Interaction {
   void check_setup(const System& system, std::vector<std::string>& notes) const override;
 
   /// The contact history (saved and restored with the checkpoint).
-  void save_state(ByteWriter& w) const override { history_.save_state(w); }
-  void load_state(ByteReader& r) override { history_.load_state(r); }
+  void save_state(ByteWriter& w) const override { history().save_state(w); }
+  void load_state(ByteReader& r) override { history().load_state(r); }
 
   /// The variant of the batch contact kernel that compute() uses: best_batch_isa() by default.
   /// portable, avx2 and reference (contact_force() per contact, the slow twin) give the same
@@ -76,8 +76,17 @@ class GranularPair final : public Interaction {
   const ContactSettings& settings() const { return settings_; }
   const std::vector<GranularMaterial>& materials() const { return materials_; }
   const PairTable<ContactPairConstants>& pair_constants() const { return constants_; }
-  const ContactHistory& history() const { return history_; }
-  ContactHistory& history() { return history_; }
+  /// The contact histories, one per list entry (the loop works on a copy in its own order:
+  /// these bring the entry-ordered values up to date first).
+  const ContactHistory& history() const {
+    store_work_history();
+    return history_;
+  }
+  ContactHistory& history() {
+    store_work_history();
+    work_valid_ = false;  // the caller may change the values: reload them at the next compute()
+    return history_;
+  }
   /// Last f_n and f_t per list entry, kept only by a compute() with ForceFlags::contact_forces
   /// (entries of pairs that did not touch are stale).
   const std::vector<double>& last_normal_forces() const { return last_fn_; }
@@ -86,6 +95,10 @@ class GranularPair final : public Interaction {
  private:
   void compute_impl(System& system, const NeighborList& list, const ForceFlags& flags,
                     ForceTally& tally);
+  /// Builds the loop's working copy (work_*) for a half list from history_.
+  void load_work_history(const NeighborList& list);
+  /// Writes the working copy back into history_ (entry order), if there is one.
+  void store_work_history() const;
 
   ContactSettings settings_;
   std::vector<GranularMaterial> materials_;
@@ -95,7 +108,20 @@ class GranularPair final : public Interaction {
   std::vector<BatchLawConstants> batch_laws_;              ///< per (si, sj), row-major
   std::vector<ContactPairConstants> pair_constants_flat_;  ///< constants_ as batch_laws_
   BatchIsa batch_isa_ = BatchIsa::portable;
-  ContactHistory history_;
+  mutable ContactHistory history_;
+  // A half list's loop reads the list and the histories in its own order: z layer by layer,
+  // rows in layer_rows() order (the order the loop visits them). This working copy holds the
+  // neighbour index, the list entry and the history of every entry in that order, so that the
+  // loop streams through them instead of jumping between the rows of the other layers (in
+  // list order a layer's rows are scattered across the whole list). Built at the first
+  // compute() after a list build; written back to history_ when the list changes and before
+  // anyone reads history_.
+  std::vector<std::uint32_t> work_start_;  ///< per slot of layer_rows(): first work entry
+  std::vector<std::uint32_t> work_nbr_;    ///< neighbour index per work entry
+  std::vector<std::uint32_t> work_entry_;  ///< list entry (index into history_) per work entry
+  mutable std::vector<Vec3> work_xi_;      ///< the histories, in work order
+  mutable bool work_valid_ = false;        ///< work_* hold the current histories (history_ may lag)
+  std::uint64_t work_builds_ = 0;          ///< list.builds() the working copy belongs to
   std::vector<double> last_fn_;
   std::vector<Vec3> last_ft_;
   bool recorded_ = false;  ///< the last compute() kept last_fn_ / last_ft_
