@@ -153,4 +153,9 @@ class EventCellGrid {
   std::vector<std::uint32_t> slot_;
 };
 
+/// A Neighbor's shift in lengths: shift * L per axis, for the box lengths L.
+inline Vec3 scaled_shift(const CellCoord& shift, const Vec3& lengths) {
+  return {shift[0] * lengths.x, shift[1] * lengths.y, shift[2] * lengths.z};
+}
+
 }  // namespace mesopart

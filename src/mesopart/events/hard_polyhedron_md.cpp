@@ -10,6 +10,7 @@
 #include "mesopart/core/error.hpp"
 #include "mesopart/core/random.hpp"
 #include "mesopart/events/engine_state.hpp"
+#include "mesopart/events/event_engine_core_impl.hpp"
 #include "mesopart/events/polyhedron_contact.hpp"
 
 namespace mesopart {
@@ -19,16 +20,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr const char* kWhere = "hard-polyhedron MD";
 
-// Cells a hair wider than the contact reach 2R, so that a centre a round-off outside its stored
-// cell still finds every partner in the neighbouring cells.
-constexpr double kCellWidthMargin = 1.0 + 1e-10;
-
 bool finite(const Vec3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
-
-Vec3 scaled_shift(const CellCoord& shift, const Vec3& lengths) {
-  return {shift[0] * lengths.x, shift[1] * lengths.y, shift[2] * lengths.z};
 }
 
 // A periodic shift (each component -1, 0, 1) in an Event's 16-bit detail field.
@@ -70,7 +63,7 @@ PredictedContact predict_pair_contact(const ConvexPolyhedron& shape, const FreeF
 
 HardPolyhedronMD::HardPolyhedronMD(const ConvexPolyhedron& shape, double mass, const Box& box,
                                    const HardPolyhedronStart& start, HardPolyhedronOptions options)
-    : shape_(shape), mass_(mass), options_(options), box_(box) {
+    : EventEngineCore(kWhere, box, 0.0), shape_(shape), mass_(mass), options_(options) {
   if (!(mass > 0.0) || !std::isfinite(mass))
     throw Error(fmt::format("mass {} is not a positive finite number", mass), kWhere);
   body_inertia_ = shape_.inertia_tensor(mass_);
@@ -107,12 +100,8 @@ HardPolyhedronMD::HardPolyhedronMD(const ConvexPolyhedron& shape, double mass, c
     throw Error(fmt::format("contact_tolerance {} is not positive", options_.contact_tolerance),
                 kWhere);
   reach_ = 2.0 * shape_.circumradius();
-  for (int d = 0; d < 3; ++d)
-    if (box_.length(d) < 2.0 * reach_)
-      throw Error(fmt::format("the box is {} long on axis {}, shorter than twice the circumscribed "
-                              "diameter {} (the nearest periodic image would be ambiguous)",
-                              box_.length(d), "xyz"[d], reach_),
-                  kWhere, "use a larger box (more bodies) or smaller bodies");
+  require_box_fits(reach_, "circumscribed diameter",
+                   "use a larger box (more bodies) or smaller bodies");
 
   flight_.resize(n);
   image_.assign(n, Image{0, 0, 0});
@@ -127,9 +116,6 @@ HardPolyhedronMD::HardPolyhedronMD(const ConvexPolyhedron& shape, double mass, c
   }
   counter_.assign(n, 0);
   next_crossing_.assign(n, kInfinity);
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) all_offsets_.push_back({dx, dy, dz});
 
   const double phi = packing_fraction();
   if (phi > 1.0)
@@ -227,27 +213,17 @@ void HardPolyhedronMD::synchronise() {
 // ---- prediction ----
 
 void HardPolyhedronMD::predict_all() {
-  for (auto& c : counter_) ++c;
-  queue_.clear();
-  queue_.reserve(static_cast<std::size_t>(options_.queue_events_per_particle * size()) + 1024);
-  for (std::uint32_t i = 0; i < size(); ++i) predict_crossing(i);
-  for (std::uint32_t i = 0; i < size(); ++i) {
-    const CellCoord& cell = grid_.cell_of(i);
-    for (const CellCoord& o : all_offsets_) {
-      const auto nb = grid_.neighbor(cell, o);
-      for (const std::uint32_t j : grid_.members(nb.cell))
-        if (j > i) predict_pair(i, j, nb.shift);
-    }
-  }
+  restart_queue();
+  for (std::uint32_t i = 0; i < size(); ++i)
+    for_each_neighbor(i, [&](std::uint32_t j, const CellCoord& shift) {
+      if (j > i) predict_pair(i, j, shift);
+    });
 }
 
 void HardPolyhedronMD::predict(std::uint32_t i, std::uint32_t exclude) {
-  const CellCoord& cell = grid_.cell_of(i);
-  for (const CellCoord& o : all_offsets_) {
-    const auto nb = grid_.neighbor(cell, o);
-    for (const std::uint32_t j : grid_.members(nb.cell))
-      if (j != i && j != exclude) predict_pair(i, j, nb.shift);
-  }
+  for_each_neighbor(i, [&](std::uint32_t j, const CellCoord& shift) {
+    if (j != i && j != exclude) predict_pair(i, j, shift);
+  });
 }
 
 void HardPolyhedronMD::predict_pair(std::uint32_t i, std::uint32_t j, const CellCoord& shift) {
@@ -277,54 +253,16 @@ void HardPolyhedronMD::predict_pair(std::uint32_t i, std::uint32_t j, const Cell
   }
 }
 
-void HardPolyhedronMD::predict_crossing(std::uint32_t i) {
-  const CellCoord& cell = grid_.cell_of(i);
-  double dt_min = kInfinity;
-  int axis_min = 0, dir_min = 1;
-  for (int d = 0; d < 3; ++d) {
-    const double v = flight_[i].v[d];
-    if (v == 0.0) continue;
-    const int dir = v > 0.0 ? 1 : -1;
-    const double dt = (grid_.face(d, cell[d], dir) - flight_[i].x[d]) / v;
-    if (dt < dt_min) {
-      dt_min = dt;
-      axis_min = d;
-      dir_min = dir;
-    }
-  }
-  next_crossing_[i] = kInfinity;
-  if (dt_min == kInfinity) return;
-  const double t = std::max(time_, flight_[i].t_last + std::max(dt_min, 0.0));
-  next_crossing_[i] = t;
-  queue_.push({t, i, Event::no_particle, counter_[i], 0, kCellCrossing,
-               static_cast<std::int16_t>(2 * axis_min + (dir_min > 0 ? 1 : 0))});
-}
-
 // ---- events ----
 
-std::uint64_t HardPolyhedronMD::process(double t_stop, std::uint64_t max_collisions) {
-  const auto compact_above =
-      static_cast<std::size_t>(options_.queue_events_per_particle * static_cast<double>(size())) +
-      1024;
-  std::uint64_t done = 0;
-  while (done < max_collisions) {
-    if (queue_.size() > compact_above) queue_.compact(counter_);
-    const Event* top = queue_.top_current(counter_);
-    if (top == nullptr || top->time > t_stop) break;
-    const Event event = *top;
-    queue_.pop();
-    time_ = std::max(time_, event.time);
-    if (event.kind == kCollision) {
-      const std::uint64_t before = collisions_;
-      collide(event);
-      done += collisions_ - before;
-    } else if (event.kind == kRecheck) {
-      recheck(event);
-    } else {
-      cross_cell(event);
-    }
+std::uint64_t HardPolyhedronMD::handle_pair_event(const Event& event) {
+  if (event.kind == kRecheck) {
+    recheck(event);
+    return 0;
   }
-  return done;
+  const std::uint64_t before = collisions_;
+  collide(event);
+  return collisions_ - before;
 }
 
 void HardPolyhedronMD::collide(const Event& event) {
@@ -370,46 +308,6 @@ void HardPolyhedronMD::recheck(const Event& event) {
   predict_pair(event.a, event.b, decode_shift(event.detail));
 }
 
-void HardPolyhedronMD::cross_cell(const Event& event) {
-  const std::uint32_t i = event.a;
-  const int axis = event.detail / 2;
-  const int dir = (event.detail % 2) == 1 ? 1 : -1;
-  advance(i, time_);
-  CellCoord cell = grid_.cell_of(i);
-  cell[axis] += dir;
-  const int n_cells = grid_.cells_per_axis()[axis];
-  if (cell[axis] == n_cells || cell[axis] < 0) {
-    cell[axis] -= dir * n_cells;
-    flight_[i].x[axis] -= dir * box_.length(axis);
-    image_[i][axis] += dir;
-  }
-  grid_.move(i, cell);
-  ++cell_crossings_;
-  // Shifts of i's pending events refer to its old cell: drop them all and predict anew.
-  ++counter_[i];
-  predict_crossing(i);
-  predict(i, Event::no_particle);
-}
-
-void HardPolyhedronMD::run_until(double t) {
-  if (!(t >= time_))
-    throw Error(fmt::format("run_until({}) lies before the current time {}", t, time_), kWhere);
-  process(t, std::numeric_limits<std::uint64_t>::max());
-  time_ = t;
-  synchronise();
-}
-
-void HardPolyhedronMD::run_collisions(std::uint64_t count) {
-  process(kInfinity, count);
-  synchronise();
-}
-
-void HardPolyhedronMD::reset_statistics() {
-  collisions_ = 0;
-  virial_sum_ = 0.0;
-  statistics_start_ = time_;
-}
-
 // ---- state and observables ----
 
 double HardPolyhedronMD::packing_fraction() const {
@@ -450,24 +348,20 @@ void HardPolyhedronMD::check_no_overlaps() const {
   const Vec3 lengths = box_.lengths();
   for (std::uint32_t i = 0; i < size(); ++i) {
     const BodyPose pose_i{position_at(i, time_), orientation_at(i, time_)};
-    const CellCoord& cell = grid_.cell_of(i);
-    for (const CellCoord& o : all_offsets_) {
-      const auto nb = grid_.neighbor(cell, o);
-      for (const std::uint32_t j : grid_.members(nb.cell)) {
-        if (j <= i) continue;
-        const BodyPose pose_j{position_at(j, time_) + scaled_shift(nb.shift, lengths),
-                              orientation_at(j, time_)};
-        if (norm(pose_j.position - pose_i.position) > reach_) continue;
-        const AxisSeparation s = overlap(shape_, pose_i, shape_, pose_j);
-        if (s.overlapping && -s.separation > tolerance_)
-          throw Error(
-              fmt::format("bodies {} and {} overlap: penetration depth {:.6g} (tolerance "
-                          "{:.3g}), centres {:.9g} apart",
-                          i, j, -s.separation, tolerance_, norm(pose_j.position - pose_i.position)),
-              fmt::format("{} at time {:.15g}", kWhere, time_),
-              "hard bodies may touch but never overlap; move them apart");
-      }
-    }
+    for_each_neighbor(i, [&](std::uint32_t j, const CellCoord& shift) {
+      if (j <= i) return;
+      const BodyPose pose_j{position_at(j, time_) + scaled_shift(shift, lengths),
+                            orientation_at(j, time_)};
+      if (norm(pose_j.position - pose_i.position) > reach_) return;
+      const AxisSeparation s = overlap(shape_, pose_i, shape_, pose_j);
+      if (s.overlapping && -s.separation > tolerance_)
+        throw Error(
+            fmt::format("bodies {} and {} overlap: penetration depth {:.6g} (tolerance "
+                        "{:.3g}), centres {:.9g} apart",
+                        i, j, -s.separation, tolerance_, norm(pose_j.position - pose_i.position)),
+            fmt::format("{} at time {:.15g}", kWhere, time_),
+            "hard bodies may touch but never overlap; move them apart");
+    });
   }
 }
 
@@ -511,32 +405,17 @@ double HardPolyhedronMD::rotational_temperature() const {
   return 2.0 * rotational_kinetic_energy() / (3.0 * static_cast<double>(size()));
 }
 
-double HardPolyhedronMD::compressibility_factor() const {
-  const double t = observation_time();
-  if (!(t > 0.0))
-    throw Error("no observation time yet: run before asking for the pressure", kWhere);
-  return 1.0 + virial_sum_ / (3.0 * static_cast<double>(size()) * temperature() * t);
-}
-
-double HardPolyhedronMD::pressure() const {
-  return static_cast<double>(size()) * temperature() * compressibility_factor() / box_.volume();
-}
-
 // ---- checkpoints ----
 
 namespace {
 
 constexpr const char* kStateTag = "HardPolyhedronMD/1";
-using engine_state::check_box;
 using engine_state::kResumeHint;
-using engine_state::save_box;
 
 }  // namespace
 
 void HardPolyhedronMD::save_state(ByteWriter& out) const {
-  out.put_string(kStateTag);
-  out.put<std::uint64_t>(size());
-  save_box(out, box_);
+  save_preamble(out, kStateTag);
   out.put(shape_.volume());
   out.put(shape_.circumradius());
   out.put(mass_);
@@ -553,26 +432,13 @@ void HardPolyhedronMD::save_state(ByteWriter& out) const {
     out.put(f.w);
   }
   out.put_vector(image_);
-  out.put_vector(counter_);
-  out.put_vector(next_crossing_);
-  grid_.save_state(out);
-  queue_.save_state(out);
-  for (const std::uint64_t c : {collisions_, total_collisions_, cell_crossings_, rechecks_,
-                                prediction_calls_, prediction_iterations_})
-    out.put(c);
-  out.put(virial_sum_);
-  out.put(statistics_start_);
+  save_counters(out);
+  save_calendar(out);
+  save_statistics(out, {rechecks_, prediction_calls_, prediction_iterations_});
 }
 
 void HardPolyhedronMD::load_state(ByteReader& in) {
-  if (in.get_string() != kStateTag)
-    throw Error("the checkpoint does not hold a hard-polyhedron engine state", "checkpoint",
-                kResumeHint);
-  const auto n = in.get<std::uint64_t>();
-  if (n != size())
-    throw Error(fmt::format("the checkpoint holds {} bodies, the input {}", n, size()),
-                "checkpoint", kResumeHint);
-  check_box(in, box_, "bodies");
+  check_preamble(in, kStateTag, "hard-polyhedron", "bodies");
   const double volume = in.get<double>(), circumradius = in.get<double>();
   if (volume != shape_.volume() || circumradius != shape_.circumradius())
     throw Error(fmt::format("the checkpoint's bodies have volume {:.17g} and circumradius "
@@ -598,7 +464,8 @@ void HardPolyhedronMD::load_state(ByteReader& in) {
                             options_.contact_tolerance, options_.max_iterations,
                             options_.max_cells_per_axis, options_.queue_events_per_particle),
                 "checkpoint", "resume with the engine options that wrote the checkpoint");
-  const double time = in.get<double>();
+  CoreCheckpoint core;
+  core.time = in.get<double>();
   std::vector<Flight> flight(size());
   for (Flight& f : flight) {
     f.x = in.get<Vec3>();
@@ -607,37 +474,25 @@ void HardPolyhedronMD::load_state(ByteReader& in) {
     f.q = in.get<Quat>();
     f.w = in.get<Vec3>();
   }
-  auto image = in.get_vector<Image>();
-  auto counter = in.get_vector<std::uint32_t>();
-  auto next_crossing = in.get_vector<double>();
-  if (image.size() != size() || counter.size() != size() || next_crossing.size() != size())
+  core.image = in.get_vector<Image>();
+  load_counters(in, core);
+  if (core.image.size() != size() || core.counter.size() != size() ||
+      core.next_crossing.size() != size())
     throw Error("the checkpoint's per-body lists have the wrong length", "checkpoint",
                 "the checkpoint is corrupt or from another version");
-  EventCellGrid grid;
-  grid.load_state(in, size());
-  EventQueue queue;
-  queue.load_state(in, size());
-  std::uint64_t counts[6];
-  for (std::uint64_t& c : counts) c = in.get<std::uint64_t>();
-  const double virial_sum = in.get<double>();
-  const double statistics_start = in.get<double>();
+  load_calendar(in, core);
+  std::uint64_t counts[3];
+  load_statistics(in, core, counts);
 
-  time_ = time;
+  commit(std::move(core));
   flight_ = std::move(flight);
-  image_ = std::move(image);
-  counter_ = std::move(counter);
-  next_crossing_ = std::move(next_crossing);
-  grid_ = std::move(grid);
-  queue_ = std::move(queue);
-  collisions_ = counts[0];
-  total_collisions_ = counts[1];
-  cell_crossings_ = counts[2];
-  rechecks_ = counts[3];
-  prediction_calls_ = counts[4];
-  prediction_iterations_ = counts[5];
-  virial_sum_ = virial_sum;
-  statistics_start_ = statistics_start;
+  rechecks_ = counts[0];
+  prediction_calls_ = counts[1];
+  prediction_iterations_ = counts[2];
   check_no_overlaps();
 }
+
+// The shared event loop, compiled here with the collisions and predictions it inlines.
+template class EventEngineCore<HardPolyhedronMD>;
 
 }  // namespace mesopart

@@ -13,6 +13,7 @@
 #include "mesopart/core/vec3.hpp"
 #include "mesopart/events/convex_polyhedron.hpp"
 #include "mesopart/events/event_cell_grid.hpp"
+#include "mesopart/events/event_engine_core.hpp"
 #include "mesopart/events/event_queue.hpp"
 #include "mesopart/events/polyhedron_contact.hpp"
 
@@ -67,7 +68,10 @@ struct PolyhedronCollisionRecord {
   Vec3 separation{};
 };
 
-class HardPolyhedronMD {
+/// Running (run_until, run_collisions, reset_statistics), the clock, the collision statistics
+/// (collisions, virial, compressibility_factor, pressure) and the queue diagnostics are
+/// EventEngineCore's; what is here is the rigid-body physics around them.
+class HardPolyhedronMD : public EventEngineCore<HardPolyhedronMD> {
  public:
   /// Bodies of `shape` (body origin = com) and `mass` each, in the periodic `box`, at time 0.
   /// Throws Error for: a shape that is not a spherical top (anisotropic inertia: constant omega
@@ -85,22 +89,13 @@ class HardPolyhedronMD {
                                        HardPolyhedronOptions options = {});
 
   // ---- running ----
-  /// Processes every event up to time t (>= time()) and brings every body to t.
-  void run_until(double t);
-  /// Processes events until `count` more collisions, and brings every body to the last one.
-  void run_collisions(std::uint64_t count);
   /// Brings every body to time() (positions and orientations; trajectories unchanged).
   void synchronise();
-  /// Starts a new observation window: collision count, virial sum and t_obs restart now.
-  void reset_statistics();
   void set_collision_observer(std::function<void(const PolyhedronCollisionRecord&)> observer) {
     observer_ = std::move(observer);
   }
 
   // ---- state (at time()) ----
-  double time() const { return time_; }
-  std::size_t size() const { return flight_.size(); }
-  const Box& box() const { return box_; }
   const ConvexPolyhedron& shape() const { return shape_; }
   double mass() const { return mass_; }
   /// The moment of inertia (the same about every axis: a spherical top).
@@ -133,26 +128,14 @@ class HardPolyhedronMD {
   /// 2 K_trans / (3N - 3) and 2 K_rot / (3N); equal in equilibrium (equipartition).
   double translational_temperature() const;
   double rotational_temperature() const;
-  std::uint64_t collisions() const { return collisions_; }
-  std::uint64_t total_collisions() const { return total_collisions_; }
-  double observation_time() const { return time_ - statistics_start_; }
-  /// Sum over collisions since the reset of (R_a - R_b) . J_a (centres, nearest image).
-  double collision_virial_sum() const { return virial_sum_; }
-  /// Molecular Z = PV/(NkT) = 1 + collision_virial_sum / (3 N kT t_obs), kT = temperature().
-  double compressibility_factor() const;
-  double pressure() const;
 
   // ---- diagnostics ----
-  const CellCoord& cells_per_axis() const { return grid_.cells_per_axis(); }
-  std::uint64_t cell_crossings() const { return cell_crossings_; }
   /// Pair re-checks scheduled because predict_collision reached its iteration cap.
   std::uint64_t rechecks() const { return rechecks_; }
   /// predict_collision calls made that passed the bounding-sphere filter, and the distance
   /// evaluations (conservative-advancement steps) they spent: the cost of the engine.
   std::uint64_t prediction_calls() const { return prediction_calls_; }
   std::uint64_t prediction_iterations() const { return prediction_iterations_; }
-  std::size_t queue_size() const { return queue_.size(); }
-  std::uint64_t stale_events() const { return queue_.stale_dropped(); }
   /// Absolute contact tolerance (contact_tolerance * circumradius).
   double tolerance() const { return tolerance_; }
 
@@ -171,7 +154,12 @@ class HardPolyhedronMD {
   void load_state(ByteReader& in);
 
  private:
-  enum EventKind : std::uint16_t { kCollision = 0, kCellCrossing = 1, kRecheck = 2 };
+  friend class EventEngineCore<HardPolyhedronMD>;
+  // Compaction at a fixed queue length, as the checkpoint format (HardPolyhedronMD/1, which
+  // holds no threshold) and the recorded trajectories assume.
+  static constexpr bool kGrowCompactionLimit = false;
+
+  enum EventKind : std::uint16_t { kCollision = 0, kRecheck = 2 };  // 1: the core's kCellCrossing
 
   // What a prediction reads of a body, packed together (neighbours are visited at random).
   struct alignas(64) Flight {
@@ -197,36 +185,27 @@ class HardPolyhedronMD {
   /// Predicts the pair (i, j at shift) over [time_, min of their next crossings] and pushes a
   /// collision or a re-check event.
   void predict_pair(std::uint32_t i, std::uint32_t j, const CellCoord& shift);
-  void predict_crossing(std::uint32_t i);
-  std::uint64_t process(double t_stop, std::uint64_t max_collisions);
+  /// A collision or a re-check; returns the collisions it counts towards run_collisions (a
+  /// collision event whose pair no longer approaches counts none).
+  std::uint64_t handle_pair_event(const Event& event);
   void collide(const Event& event);
   void recheck(const Event& event);
-  void cross_cell(const Event& event);
 
   ConvexPolyhedron shape_;
   double mass_ = 1.0;
   double inertia_ = 1.0;
   Mat3 body_inertia_;
   HardPolyhedronOptions options_;
-  Box box_;
   double tolerance_ = 0.0;
   double reach_ = 0.0;  ///< 2 R: no contact between centres farther apart
-  double time_ = 0.0;
 
-  std::vector<Flight> flight_;
-  std::vector<Image> image_;
-  std::vector<std::uint32_t> counter_;
-  std::vector<double> next_crossing_;
+  std::vector<Flight> flight_;  // (image_, counter_ and next_crossing_ are the core's)
 
-  EventCellGrid grid_;
-  EventQueue queue_;
-  std::vector<CellCoord> all_offsets_;
-
-  std::uint64_t collisions_ = 0, total_collisions_ = 0, cell_crossings_ = 0, rechecks_ = 0;
-  std::uint64_t prediction_calls_ = 0, prediction_iterations_ = 0;
-  double virial_sum_ = 0.0;
-  double statistics_start_ = 0.0;
+  std::uint64_t rechecks_ = 0, prediction_calls_ = 0, prediction_iterations_ = 0;
   std::function<void(const PolyhedronCollisionRecord&)> observer_;
 };
+
+// Instantiated in hard_polyhedron_md.cpp, with the physics the loop inlines.
+extern template class EventEngineCore<HardPolyhedronMD>;
 
 }  // namespace mesopart

@@ -10,6 +10,7 @@
 #include "mesopart/core/bytes.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/events/engine_state.hpp"
+#include "mesopart/events/event_engine_core_impl.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
 
 namespace mesopart {
@@ -19,16 +20,8 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr const char* kWhere = "hard-sphere MD";
 
-// Cells a hair wider than the largest diameter, so that a particle a round-off outside its
-// stored cell still finds every contact partner in the neighbouring cells.
-constexpr double kCellWidthMargin = 1.0 + 1e-10;
-
 bool finite(const Vec3& a) {
   return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
-
-Vec3 scaled_shift(const CellCoord& shift, const Vec3& lengths) {
-  return {shift[0] * lengths.x, shift[1] * lengths.y, shift[2] * lengths.z};
 }
 
 /// Earliest t >= 0 with |d + v t| = sigma + g t, approaching: the roots of
@@ -54,7 +47,7 @@ double earliest_contact(const Vec3& d, const Vec3& v, double sigma, double g) {
 }  // namespace
 
 HardSphereMD::HardSphereMD(const System& system, HardSphereOptions options)
-    : options_(options), box_(system.box), time_(system.time) {
+    : EventEngineCore(kWhere, system.box, system.time), options_(options) {
   validate_start(system);
   const ParticleData& p = system.particles;
   const std::size_t n = p.n_local();
@@ -71,20 +64,8 @@ HardSphereMD::HardSphereMD(const System& system, HardSphereOptions options)
   next_crossing_.assign(n, kInfinity);
   growth_start_ = time_;
 
-  for (int dx = -1; dx <= 1; ++dx)
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dz = -1; dz <= 1; ++dz) {
-        const CellCoord o{dx, dy, dz};
-        all_offsets_.push_back(o);
-      }
-
   const double sigma_max = largest_diameter();
-  for (int d = 0; d < 3; ++d)
-    if (box_.length(d) < 2.0 * sigma_max)
-      throw Error(fmt::format("the box is {} long on axis {}, shorter than twice the largest "
-                              "diameter {} (the nearest periodic image would be ambiguous)",
-                              box_.length(d), "xyz"[d], sigma_max),
-                  kWhere, "use a larger box or smaller spheres");
+  require_box_fits(sigma_max, "largest diameter", "use a larger box or smaller spheres");
 
   const double phi = packing_fraction();
   const bool mono = monodisperse();
@@ -182,66 +163,33 @@ void HardSphereMD::sort_by_cell() {
 }
 
 void HardSphereMD::predict_all() {
-  for (auto& c : counter_) ++c;
-  queue_.clear();
-  queue_.reserve(static_cast<std::size_t>(options_.queue_events_per_particle * size()) + 1024);
-  for (std::uint32_t i = 0; i < size(); ++i) predict_crossing(i);
+  restart_queue();
   for (std::uint32_t i = 0; i < size(); ++i) {
     const Flight now = flight_now(i);
-    const CellCoord& cell = grid_.cell_of(i);
-    for (const CellCoord& o : all_offsets_) {
-      const auto nb = grid_.neighbor(cell, o);
-      for (const std::uint32_t j : grid_.members(nb.cell)) {
-        if (j <= i) continue;  // each (pair, image) once
-        const double t = contact_time(now, j, nb.shift);
-        if (t <= std::min(next_crossing_[i], next_crossing_[j]))
-          queue_.push({t, i, j, counter_[i], counter_[j], kCollision, 0});
-      }
-    }
+    for_each_neighbor(i, [&](std::uint32_t j, const CellCoord& shift) {
+      if (j <= i) return;  // each (pair, image) once
+      const double t = contact_time(now, j, shift);
+      if (t <= std::min(next_crossing_[i], next_crossing_[j]))
+        queue_.push({t, i, j, counter_[i], counter_[j], kCollision, 0});
+    });
   }
 }
 
 void HardSphereMD::predict(std::uint32_t i, std::uint32_t exclude) {
   const Flight now = flight_now(i);
-  const CellCoord& cell = grid_.cell_of(i);
-  for (const CellCoord& o : all_offsets_) {
-    const auto nb = grid_.neighbor(cell, o);
-    for (const std::uint32_t j : grid_.members(nb.cell)) {
-      if (j == i || j == exclude) continue;
-      const double t = contact_time(now, j, nb.shift);
-      // A contact after either one's next cell crossing is found again at that crossing, which
-      // re-predicts everything of the crossing particle: not scheduling it keeps the heap small.
-      if (t <= std::min(next_crossing_[i], next_crossing_[j]))
-        queue_.push({t, i, j, counter_[i], counter_[j], kCollision, 0});
-    }
-  }
+  for_each_neighbor(i, [&](std::uint32_t j, const CellCoord& shift) {
+    if (j == i || j == exclude) return;
+    const double t = contact_time(now, j, shift);
+    // A contact after either one's next cell crossing is found again at that crossing, which
+    // re-predicts everything of the crossing particle: not scheduling it keeps the heap small.
+    if (t <= std::min(next_crossing_[i], next_crossing_[j]))
+      queue_.push({t, i, j, counter_[i], counter_[j], kCollision, 0});
+  });
 }
 
-void HardSphereMD::predict_crossing(std::uint32_t i) {
-  const CellCoord& cell = grid_.cell_of(i);
-  double dt_min = kInfinity;
-  int axis_min = 0, dir_min = 1;
-  for (int d = 0; d < 3; ++d) {
-    const double v = flight_[i].v[d];
-    if (v == 0.0) continue;
-    const int dir = v > 0.0 ? 1 : -1;
-    const double dt = (grid_.face(d, cell[d], dir) - flight_[i].x[d]) / v;
-    if (dt < dt_min) {
-      dt_min = dt;
-      axis_min = d;
-      dir_min = dir;
-    }
-  }
-  next_crossing_[i] = kInfinity;
-  if (dt_min == kInfinity) return;  // at rest
-  // A round-off past the face gives dt < 0: cross now.
-  const double t = std::max(time_, flight_[i].t_last + std::max(dt_min, 0.0));
-  next_crossing_[i] = t;
-  queue_.push({t, i, Event::no_particle, counter_[i], 0, kCellCrossing,
-               static_cast<std::int16_t>(2 * axis_min + (dir_min > 0 ? 1 : 0))});
-}
-
-double HardSphereMD::contact_time(const Flight& a, std::uint32_t j, const CellCoord& shift) const {
+// inline: predict and predict_all call it for every neighbour and must not pay a call for it.
+inline double HardSphereMD::contact_time(const Flight& a, std::uint32_t j,
+                                         const CellCoord& shift) const {
   const Flight& b = flight_[j];
   const Vec3 d = a.x - (b.x + (time_ - b.t_last) * b.v + scaled_shift(shift, box_.lengths()));
   const double radius_sum = a.radius_start + b.radius_start;
@@ -257,33 +205,6 @@ void HardSphereMD::advance(std::uint32_t i, double t) {
 
 void HardSphereMD::synchronise() {
   for (std::uint32_t i = 0; i < size(); ++i) advance(i, time_);
-}
-
-std::uint64_t HardSphereMD::process(double t_stop, std::uint64_t max_collisions) {
-  const auto base_limit =
-      static_cast<std::size_t>(options_.queue_events_per_particle * static_cast<double>(size())) +
-      1024;
-  std::uint64_t done = 0;
-  while (done < max_collisions) {
-    if (queue_.size() > std::max(base_limit, compact_above_)) {
-      queue_.compact(counter_);
-      // 1.5 times what survived at least, so that a queue full of current events is not
-      // compacted over and over (O(N) each time): the cost stays amortised O(1) per push.
-      compact_above_ = queue_.size() + queue_.size() / 2;
-    }
-    const Event* top = queue_.top_current(counter_);
-    if (top == nullptr || top->time > t_stop) break;
-    const Event event = *top;
-    queue_.pop();
-    time_ = std::max(time_, event.time);
-    if (event.kind == kCollision) {
-      collide(event);
-      ++done;
-    } else {
-      cross_cell(event);
-    }
-  }
-  return done;
 }
 
 void HardSphereMD::collide(const Event& event) {
@@ -316,47 +237,6 @@ void HardSphereMD::collide(const Event& event) {
   // Without growth the pair just separated; with growth it may meet again (i predicts it).
   predict(i, growth_rate_ > 0.0 ? Event::no_particle : j);
   predict(j, i);
-}
-
-void HardSphereMD::cross_cell(const Event& event) {
-  const std::uint32_t i = event.a;
-  const int axis = event.detail / 2;
-  const int dir = (event.detail % 2) == 1 ? 1 : -1;
-  advance(i, time_);
-  CellCoord cell = grid_.cell_of(i);
-  cell[axis] += dir;
-  const int n_cells = grid_.cells_per_axis()[axis];
-  if (cell[axis] == n_cells || cell[axis] < 0) {
-    cell[axis] -= dir * n_cells;
-    flight_[i].x[axis] -= dir * box_.length(axis);
-    image_[i][axis] += dir;
-  }
-  grid_.move(i, cell);
-  ++cell_crossings_;
-  // The trajectory is unchanged, but contacts left unscheduled because they lay beyond this
-  // crossing must be found now: drop i's events and predict its whole new neighbourhood.
-  ++counter_[i];
-  predict_crossing(i);
-  predict(i, Event::no_particle);
-}
-
-void HardSphereMD::run_until(double t) {
-  if (!(t >= time_))
-    throw Error(fmt::format("run_until({}) lies before the current time {}", t, time_), kWhere);
-  process(t, std::numeric_limits<std::uint64_t>::max());
-  time_ = t;
-  synchronise();
-}
-
-void HardSphereMD::run_collisions(std::uint64_t count) {
-  process(kInfinity, count);
-  synchronise();
-}
-
-void HardSphereMD::reset_statistics() {
-  collisions_ = 0;
-  virial_sum_ = 0.0;
-  statistics_start_ = time_;
 }
 
 void HardSphereMD::rescale_velocities(double kT) {
@@ -498,22 +378,17 @@ void HardSphereMD::check_no_overlaps() const {
   const Vec3 lengths = box_.lengths();
   for (std::uint32_t i = 0; i < size(); ++i) {
     const Vec3 xi = position_at(i, time_);
-    const CellCoord& cell = grid_.cell_of(i);
-    for (const CellCoord& o : all_offsets_) {
-      const auto nb = grid_.neighbor(cell, o);
-      for (const std::uint32_t j : grid_.members(nb.cell)) {
-        if (j <= i) continue;
-        const double distance =
-            norm(xi - (position_at(j, time_) + scaled_shift(nb.shift, lengths)));
-        const double sigma = radius_at(i, time_) + radius_at(j, time_);
-        if (distance < (1.0 - options_.overlap_tolerance) * sigma)
-          throw Error(fmt::format("spheres with tags {} and {} overlap: distance {:.12g} < "
-                                  "sum of radii {:.12g} (relative overlap {:.3e})",
-                                  tag_[i], tag_[j], distance, sigma, 1.0 - distance / sigma),
-                      fmt::format("{} at time {}", kWhere, time_),
-                      "hard spheres may touch but never overlap; move them apart");
-      }
-    }
+    for_each_neighbor(i, [&](std::uint32_t j, const CellCoord& shift) {
+      if (j <= i) return;
+      const double distance = norm(xi - (position_at(j, time_) + scaled_shift(shift, lengths)));
+      const double sigma = radius_at(i, time_) + radius_at(j, time_);
+      if (distance < (1.0 - options_.overlap_tolerance) * sigma)
+        throw Error(fmt::format("spheres with tags {} and {} overlap: distance {:.12g} < "
+                                "sum of radii {:.12g} (relative overlap {:.3e})",
+                                tag_[i], tag_[j], distance, sigma, 1.0 - distance / sigma),
+                    fmt::format("{} at time {}", kWhere, time_),
+                    "hard spheres may touch but never overlap; move them apart");
+    });
   }
 }
 
@@ -540,32 +415,17 @@ double HardSphereMD::collision_rate() const {
   return 2.0 * static_cast<double>(collisions_) / (static_cast<double>(size()) * t);
 }
 
-double HardSphereMD::compressibility_factor() const {
-  const double t = observation_time();
-  if (!(t > 0.0))
-    throw Error("no observation time yet: run before asking for the pressure", kWhere);
-  return 1.0 + virial_sum_ / (3.0 * static_cast<double>(size()) * temperature() * t);
-}
-
-double HardSphereMD::pressure() const {
-  return static_cast<double>(size()) * temperature() * compressibility_factor() / box_.volume();
-}
-
 // ---- checkpoints ----
 
 namespace {
 
 constexpr const char* kStateTag = "HardSphereMD/2";  // 2: with the cell order
-using engine_state::check_box;
 using engine_state::kResumeHint;
-using engine_state::save_box;
 
 }  // namespace
 
 void HardSphereMD::save_state(ByteWriter& out) const {
-  out.put_string(kStateTag);
-  out.put<std::uint64_t>(size());
-  save_box(out, box_);
+  save_preamble(out, kStateTag);
   out.put<std::int32_t>(options_.max_cells_per_axis);
   out.put(options_.queue_events_per_particle);
   out.put(time_);
@@ -579,29 +439,16 @@ void HardSphereMD::save_state(ByteWriter& out) const {
   out.put_vector(mass_);
   out.put_vector(tag_);
   out.put_vector(order_);
-  out.put_vector(counter_);
-  out.put_vector(next_crossing_);
+  save_counters(out);
   out.put(growth_start_);
   out.put(growth_rate_);
-  grid_.save_state(out);
-  queue_.save_state(out);
+  save_calendar(out);
   out.put<std::uint64_t>(compact_above_);
-  out.put(collisions_);
-  out.put(total_collisions_);
-  out.put(cell_crossings_);
-  out.put(virial_sum_);
-  out.put(statistics_start_);
+  save_statistics(out, {});
 }
 
 void HardSphereMD::load_state(ByteReader& in) {
-  if (in.get_string() != kStateTag)
-    throw Error("the checkpoint does not hold a hard-sphere engine state", "checkpoint",
-                kResumeHint);
-  const auto n = in.get<std::uint64_t>();
-  if (n != size())
-    throw Error(fmt::format("the checkpoint holds {} spheres, the input {}", n, size()),
-                "checkpoint", kResumeHint);
-  check_box(in, box_, "spheres");
+  check_preamble(in, kStateTag, "hard-sphere", "spheres");
   const auto max_cells = in.get<std::int32_t>();
   const auto events_per_particle = in.get<double>();
   if (max_cells != options_.max_cells_per_axis ||
@@ -611,7 +458,8 @@ void HardSphereMD::load_state(ByteReader& in) {
                             max_cells, events_per_particle, options_.max_cells_per_axis,
                             options_.queue_events_per_particle),
                 "checkpoint", "resume with the engine options that wrote the checkpoint");
-  const double time = in.get<double>();
+  CoreCheckpoint core;
+  core.time = in.get<double>();
   std::vector<Flight> flight(size());
   for (Flight& f : flight) {
     f.x = in.get<Vec3>();
@@ -619,14 +467,14 @@ void HardSphereMD::load_state(ByteReader& in) {
     f.v = in.get<Vec3>();
     f.radius_start = in.get<double>();
   }
-  auto image = in.get_vector<Image>();
+  core.image = in.get_vector<Image>();
   auto mass = in.get_vector<double>();
   auto tag = in.get_vector<std::int64_t>();
   auto order = in.get_vector<std::uint32_t>();
-  auto counter = in.get_vector<std::uint32_t>();
-  auto next_crossing = in.get_vector<double>();
-  if (image.size() != size() || mass.size() != size() || tag.size() != size() ||
-      order.size() != size() || counter.size() != size() || next_crossing.size() != size())
+  load_counters(in, core);
+  if (core.image.size() != size() || mass.size() != size() || tag.size() != size() ||
+      order.size() != size() || core.counter.size() != size() ||
+      core.next_crossing.size() != size())
     throw Error("the checkpoint's per-sphere lists have the wrong length", "checkpoint",
                 "the checkpoint is corrupt or from another version");
   // The checkpoint's cell order may differ from this engine's: compare sphere by System index.
@@ -651,37 +499,23 @@ void HardSphereMD::load_state(ByteReader& in) {
   }
   const double growth_start = in.get<double>();
   const double growth_rate = in.get<double>();
-  EventCellGrid grid;
-  grid.load_state(in, size());
-  EventQueue queue;
-  queue.load_state(in, size());
+  load_calendar(in, core);
   const auto compact_above = in.get<std::uint64_t>();
-  const auto collisions = in.get<std::uint64_t>();
-  const auto total_collisions = in.get<std::uint64_t>();
-  const auto cell_crossings = in.get<std::uint64_t>();
-  const double virial_sum = in.get<double>();
-  const double statistics_start = in.get<double>();
+  load_statistics(in, core, {});
 
-  time_ = time;
+  commit(std::move(core));
   flight_ = std::move(flight);
-  image_ = std::move(image);
   mass_ = std::move(mass);
   tag_ = std::move(tag);
   order_ = std::move(order);
   rank_ = std::move(rank);
-  counter_ = std::move(counter);
-  next_crossing_ = std::move(next_crossing);
   growth_start_ = growth_start;
   growth_rate_ = growth_rate;
-  grid_ = std::move(grid);
-  queue_ = std::move(queue);
   compact_above_ = static_cast<std::size_t>(compact_above);
-  collisions_ = collisions;
-  total_collisions_ = total_collisions;
-  cell_crossings_ = cell_crossings;
-  virial_sum_ = virial_sum;
-  statistics_start_ = statistics_start;
   check_no_overlaps();
 }
+
+// The shared event loop, compiled here with the collisions and predictions it inlines.
+template class EventEngineCore<HardSphereMD>;
 
 }  // namespace mesopart

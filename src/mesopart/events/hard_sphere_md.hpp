@@ -14,6 +14,7 @@
 #include "mesopart/core/box.hpp"
 #include "mesopart/core/vec3.hpp"
 #include "mesopart/events/event_cell_grid.hpp"
+#include "mesopart/events/event_engine_core.hpp"
 #include "mesopart/events/event_queue.hpp"
 #include "mesopart/particles/system.hpp"
 
@@ -69,7 +70,10 @@ struct CollisionRecord {
   Vec3 contact{};
 };
 
-class HardSphereMD {
+/// Running (run_until, run_collisions, reset_statistics), the clock, the collision statistics
+/// (collisions, virial, compressibility_factor, pressure) and the queue diagnostics are
+/// EventEngineCore's; what is here is the hard-sphere physics around them.
+class HardSphereMD : public EventEngineCore<HardSphereMD> {
  public:
   /// Takes the local particles of `system` (x, v, mass, radius, tag, image; ghosts ignored),
   /// its box and clock. Throws Error for: no particles, a bounded axis, a non-positive or
@@ -80,11 +84,6 @@ class HardSphereMD {
   explicit HardSphereMD(const System& system, HardSphereOptions options = {});
 
   // ---- running ----
-  /// Processes every event up to time t (>= time()) and brings every particle to t.
-  void run_until(double t);
-  /// Processes events until `count` more collisions have happened, and brings every particle to
-  /// the time of the last one.
-  void run_collisions(std::uint64_t count);
   /// Brings every particle to the current time() (positions only; trajectories unchanged).
   void synchronise();
   /// Compresses by Lubachevsky-Stillinger growth (see CompressionParams), then fixes the radii
@@ -97,17 +96,12 @@ class HardSphereMD {
   /// Scales all velocities (centre-of-mass motion removed first) so that temperature() == kT,
   /// and re-predicts every event. Resets the statistics.
   void rescale_velocities(double kT);
-  /// Starts a new observation window: collision count, virial sum and t_obs restart now.
-  void reset_statistics();
   /// Called after every collision (for logs or collision-resolved analysis); empty to stop.
   void set_collision_observer(std::function<void(const CollisionRecord&)> observer) {
     observer_ = std::move(observer);
   }
 
   // ---- state ----
-  double time() const { return time_; }
-  std::size_t size() const { return flight_.size(); }
-  const Box& box() const { return box_; }
   /// Packing fraction sum (4/3) pi r_i^3 / V with the radii at time().
   double packing_fraction() const;
   /// Radius of the System's particle i (array order of the System the engine was built from).
@@ -130,26 +124,8 @@ class HardSphereMD {
   /// kT = sum m v^2 / (3N - 3): the centre-of-mass momentum is conserved, so 3 degrees of
   /// freedom carry no temperature.
   double temperature() const;
-  /// Collisions since the last reset_statistics().
-  std::uint64_t collisions() const { return collisions_; }
-  std::uint64_t total_collisions() const { return total_collisions_; }
-  /// Time since the last reset_statistics() (t_obs).
-  double observation_time() const { return time_ - statistics_start_; }
   /// Collisions per particle per unit time, 2 n_coll / (N t_obs) (each collision involves two).
   double collision_rate() const;
-  /// Sum over collisions since the reset of r_ij . delta p_i, with r_ij = r_i - r_j at contact
-  /// and delta p_i the impulse on i; positive for repulsion.
-  double collision_virial_sum() const { return virial_sum_; }
-  /// Z = PV/(NkT) = 1 + collision_virial_sum / (3 N kT t_obs), kT = temperature().
-  double compressibility_factor() const;
-  /// P = N kT Z / V.
-  double pressure() const;
-
-  // ---- diagnostics ----
-  const CellCoord& cells_per_axis() const { return grid_.cells_per_axis(); }
-  std::uint64_t cell_crossings() const { return cell_crossings_; }
-  std::size_t queue_size() const { return queue_.size(); }
-  std::uint64_t stale_events() const { return queue_.stale_dropped(); }
 
   // ---- checkpoints ----
   /// Writes the whole engine state verbatim: clock, every particle's flight (position at its
@@ -165,6 +141,10 @@ class HardSphereMD {
   void load_state(ByteReader& in);
 
  private:
+  friend class EventEngineCore<HardSphereMD>;
+  // The queue grows with the heap of a compressing fluid; the threshold follows what survives.
+  static constexpr bool kGrowCompactionLimit = true;
+
   // What a collision prediction reads of a particle, in one 64-byte cache line: predictions
   // visit ~27 neighbours in random memory order, so one line per neighbour is what counts.
   struct alignas(64) Flight {
@@ -173,7 +153,7 @@ class HardSphereMD {
     Vec3 v;
     double radius_start;  ///< radius at growth_start_
   };
-  enum EventKind : std::uint16_t { kCollision = 0, kCellCrossing = 1 };
+  enum EventKind : std::uint16_t { kCollision = 0 };  // and the core's kCellCrossing
 
   double radius_at(std::size_t i, double t) const {
     return flight_[i].radius_start * (1.0 + growth_rate_ * (t - growth_start_));
@@ -192,24 +172,22 @@ class HardSphereMD {
   /// Schedules i's collisions with the particles in the 27 neighbouring (cell, image)s that
   /// come before both partners' next crossings (so predict_crossing(i) first); skips `exclude`.
   void predict(std::uint32_t i, std::uint32_t exclude);
-  /// Schedules i's next cell crossing and records its time in next_crossing_.
-  void predict_crossing(std::uint32_t i);
   /// Earliest contact time after time_ of a (a Flight at time_, see flight_now) and the image
   /// of j at shift * L (infinity: none).
   double contact_time(const Flight& a, std::uint32_t j, const CellCoord& shift) const;
-  /// Processes events up to t_stop or until `max_collisions` collisions; returns how many
-  /// collisions it processed (fewer than max_collisions: the next event lies beyond t_stop).
-  std::uint64_t process(double t_stop, std::uint64_t max_collisions);
+  /// The only pair event is a collision: counts one towards run_collisions (the loop's budget
+  /// is in predicted collisions, whether or not the pair still approaches).
+  std::uint64_t handle_pair_event(const Event& event) {
+    collide(event);
+    return 1;
+  }
   void collide(const Event& event);
-  void cross_cell(const Event& event);
   void validate_start(const System& system) const;
   double largest_diameter() const;
   /// All radii equal to a relative 1e-12.
   bool monodisperse() const;
 
   HardSphereOptions options_;
-  Box box_;
-  double time_ = 0.0;
   // Per particle (array order of the System's locals).
   std::vector<Flight> flight_;
   /// Particle i's Flight advanced to time_ (a copy; the stored one is not touched).
@@ -219,7 +197,7 @@ class HardSphereMD {
     f.t_last = time_;
     return f;
   }
-  std::vector<Image> image_;
+  // (image_, counter_ and next_crossing_ are the core's.)
   std::vector<double> mass_;
   std::vector<std::int64_t> tag_;
   // The engine keeps its particles in cell order (sorted at every rebuild), so that the
@@ -228,22 +206,15 @@ class HardSphereMD {
   // engine particle k, rank_ its inverse; system_tag_ the tags in System order.
   std::vector<std::uint32_t> order_, rank_;
   std::vector<std::int64_t> system_tag_;
-  std::vector<std::uint32_t> counter_;  ///< bumped when the trajectory or the cell changes
-  std::vector<double> next_crossing_;   ///< time of the scheduled cell crossing
   double growth_start_ = 0.0;
   /// Relative growth rate gamma: r_i(t) = radius_start (1 + gamma (t - growth_start_));
   /// 0 outside compression. One rate for all keeps the size ratios.
   double growth_rate_ = 0.0;
 
-  EventCellGrid grid_;
-  EventQueue queue_;
-  std::size_t compact_above_ = 0;       ///< 1.5 x the events the last compaction kept
-  std::vector<CellCoord> all_offsets_;  ///< the 27 neighbour offsets
-
-  std::uint64_t collisions_ = 0, total_collisions_ = 0, cell_crossings_ = 0;
-  double virial_sum_ = 0.0;
-  double statistics_start_ = 0.0;
   std::function<void(const CollisionRecord&)> observer_;
 };
+
+// Instantiated in hard_sphere_md.cpp, with the physics the loop inlines.
+extern template class EventEngineCore<HardSphereMD>;
 
 }  // namespace mesopart
