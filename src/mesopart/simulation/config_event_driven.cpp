@@ -121,7 +121,15 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     const double length =
         box_length_for_packing_fraction(count, final_radii.mean_radius_cubed(), phi);
     system.box = Box({0, 0, 0}, {length, length, length}, {true, true, true});
-    system.species.add({"sphere", mass, final_radii.radius});
+    // A binary mixture's two sizes are two species ("small", "large": the RDF gives each pair
+    // its g(r) and trajectories name them); other distributions are one species "sphere".
+    const bool binary = final_radii.kind == RadiusDistribution::Kind::bidisperse && !monodisperse;
+    if (binary) {
+      system.species.add({"small", mass, final_radii.radius});
+      system.species.add({"large", mass, final_radii.large_radius});
+    } else {
+      system.species.add({"sphere", mass, final_radii.radius});
+    }
     // Inserted small enough for start_phi, then grown (all radii by one factor) at phi.
     const double shrink = std::cbrt(start_phi / phi);
     RadiusDistribution radii = final_radii;
@@ -133,6 +141,12 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
                                : ParticleMass::fixed(mass);
     located(t.where("count"), [&] {
       insert_random(system, count, radii, 0, m, seed);
+      if (binary) {
+        ParticleData& p = system.particles;
+        const double middle = 0.5 * (radii.radius + radii.large_radius);
+        for (std::size_t i = 0; i < p.n_local(); ++i)
+          p.species[i] = (p.radius[i] > middle) == (radii.large_radius > radii.radius) ? 1 : 0;
+      }
       assign_maxwell_boltzmann(system.particles, kT, seed, 3);
       return 0;
     });

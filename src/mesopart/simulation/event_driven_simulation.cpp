@@ -303,10 +303,19 @@ EventDrivenSample EventDrivenSimulation::run(
     if (!trajectory)
       throw Error(fmt::format("cannot open '{}' for writing", schedule.trajectory_path), "output");
   }
+  // Spheres: per species pair (a binary mixture's "small" and "large"); cubes: one kind.
+  std::vector<std::string> species_names{"cube"};
+  std::vector<int> species(size(), 0);
+  if (!has_cubes()) {
+    species_names.clear();
+    for (int k = 0; k < system_.species.size(); ++k)
+      species_names.push_back(system_.species[k].name);
+    for (std::size_t i = 0; i < size(); ++i) species[i] = system_.particles.species[i];
+  }
   std::optional<RdfAccumulator> rdf;
   if (schedule.rdf_every > 0)
-    rdf.emplace(schedule.rdf_r_max * schedule.rdf_length, schedule.rdf_bins, 1,
-                std::vector<std::string>{has_cubes() ? "cube" : "sphere"});
+    rdf.emplace(schedule.rdf_r_max * schedule.rdf_length, schedule.rdf_bins,
+                static_cast<int>(species_names.size()), species_names);
   std::optional<MsdAccumulator> msd;
   std::vector<std::int64_t> ids(size());
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
@@ -325,7 +334,6 @@ EventDrivenSample EventDrivenSimulation::run(
       throw Error(e.message(), resume->source, e.hint());
     }
   }
-  const std::vector<int> species(size(), 0);
 
   const double start = resume ? resume->start : time();
   auto observe = [&](std::uint64_t k) {
@@ -406,13 +414,32 @@ EventDrivenSample EventDrivenSimulation::run(
   if (thermo.is_open()) thermo.flush();
   if (trajectory.is_open()) trajectory.flush();
 
-  // Distances in units of the body length: the RDF table's first column rescaled.
+  // Distances in units of the body length; with several species the partial g_AB (every
+  // A <= B) and n_AB (B around an A) follow the totals.
   if (rdf && !schedule.rdf_path.empty()) {
-    CsvTable scaled({"r_over_length", "g", "n"});
-    const std::vector<double> r = rdf->r(), g = rdf->g_total(), n = rdf->coordination_total();
-    for (std::size_t b = 0; b < r.size(); ++b)
-      scaled.add_row({r[b] / schedule.rdf_length, g[b], n[b]});
-    write_file_atomically(schedule.rdf_path, scaled.str());
+    const int kinds = rdf->n_species();
+    std::vector<std::string> columns{"r_over_length", "g", "n"};
+    std::vector<std::vector<double>> data{rdf->r(), rdf->g_total(), rdf->coordination_total()};
+    for (double& r : data[0]) r /= schedule.rdf_length;
+    if (kinds > 1) {
+      for (int a = 0; a < kinds; ++a)
+        for (int b = a; b < kinds; ++b) {
+          columns.push_back(fmt::format("g_{}_{}", species_names[a], species_names[b]));
+          data.push_back(rdf->g(a, b));
+        }
+      for (int a = 0; a < kinds; ++a)
+        for (int b = 0; b < kinds; ++b) {
+          columns.push_back(fmt::format("n_{}_{}", species_names[a], species_names[b]));
+          data.push_back(rdf->coordination(a, b));
+        }
+    }
+    CsvTable table(columns);
+    for (std::size_t bin = 0; bin < data[0].size(); ++bin) {
+      std::vector<double> row;
+      for (const auto& column : data) row.push_back(column[bin]);
+      table.add_row(row);
+    }
+    write_file_atomically(schedule.rdf_path, table.str());
   }
   if (msd && !schedule.msd_path.empty()) {
     write_file_atomically(schedule.msd_path, msd->table().str());

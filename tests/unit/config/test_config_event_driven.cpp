@@ -110,13 +110,23 @@ density = 2.0)");
     const bool big = std::abs(p.radius[i] - 0.5) < 1e-12;
     EXPECT_TRUE(big || std::abs(p.radius[i] - 0.25) < 1e-12) << p.radius[i];
     large += big ? 1 : 0;
+    EXPECT_EQ(p.species[i], big ? 1 : 0);
     EXPECT_NEAR(p.mass[i], 2.0 * 4.0 / 3.0 * M_PI * std::pow(p.radius[i], 3), 1e-12);
   }
   EXPECT_EQ(large, 80);
   EXPECT_DOUBLE_EQ(config.schedule.rdf_length, 0.5);  // the small diameter
+  EXPECT_EQ(frame.species[0].name, "small");
+  EXPECT_EQ(frame.species[1].name, "large");
   const EventDrivenSample last = sim.run(config.schedule);
   EXPECT_GT(last.compressibility_factor, 1.5);
   EXPECT_NEAR(last.temperature, 1.0, 0.3);
+  // The RDF file has the totals and every species pair.
+  std::ifstream rdf(config.schedule.rdf_path);
+  std::string header;
+  std::getline(rdf, header);
+  EXPECT_EQ(header,
+            "r_over_length,g,n,g_small_small,g_small_large,g_large_large,n_small_small,"
+            "n_small_large,n_large_small,n_large_large");
 }
 
 TEST(ConfigEventDriven, LognormalRadiiMayPackAboveTheMonodisperseMaximumInInput) {
