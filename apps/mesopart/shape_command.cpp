@@ -16,6 +16,7 @@
 #include "mesopart/bodies/second_virial.hpp"
 #include "mesopart/bodies/shape.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/interactions/registry.hpp"
 #include "mesopart/io/atomic_file.hpp"
 #include "mesopart/io/extxyz.hpp"
 #include "mesopart/io/sphere_file.hpp"
@@ -81,8 +82,11 @@ void write_shape(const Shape& shape, const std::string& path) {
 /// B2 of two copies of `shape` and the hard cube and hard sphere with the same B2.
 void report_second_virial(const Shape& shape, const ShapeOptions& opt) {
   const double sigma = opt.sigma > 0 ? opt.sigma : 2.0 * shape.spheres.front().radius;
-  const double cutoff =
-      opt.cutoff > 0 ? opt.cutoff : sigma * std::min(3.0, std::pow(10.0, 6.0 / opt.exponent));
+  PairCoefficients coefficients;
+  coefficients.sigma = sigma;
+  coefficients.n = opt.exponent;
+  coefficients.cutoff = opt.cutoff;  // 0: the pair style's own default
+  const double cutoff = resolved_cutoff(pair_style("inverse_power"), coefficients);
   const SecondVirial b =
       soft_body_second_virial(shape, shape, InversePower::make(1.0, sigma, opt.exponent, cutoff),
                               {.kT = opt.kT, .samples = opt.samples});
