@@ -61,8 +61,7 @@ CoordinationResult coordination(const ParticleData& p, const Box& box,
                   "coordination");
     const double r = p.radius[i];
     Vec3 x = p.x[i];
-    if (!(r >= 0.0) || !std::isfinite(r) || !std::isfinite(x.x) || !std::isfinite(x.y) ||
-        !std::isfinite(x.z))
+    if (!(r >= 0.0) || !std::isfinite(r) || !is_finite(x))
       throw Error(fmt::format("particle tag {} has a radius or position that is not finite or "
                               "negative",
                               p.tag[i]),

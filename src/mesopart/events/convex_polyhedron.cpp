@@ -79,8 +79,7 @@ ConvexPolyhedron ConvexPolyhedron::from_vertices(std::span<const Vec3> input) {
                 kWhere);
   Vec3 mean;
   for (const Vec3& p : input) {
-    if (!std::isfinite(p.x) || !std::isfinite(p.y) || !std::isfinite(p.z))
-      throw Error("polyhedron point is not finite", kWhere);
+    if (!is_finite(p)) throw Error("polyhedron point is not finite", kWhere);
     mean += p / static_cast<double>(input.size());
   }
   double scale = 0.0;

@@ -20,10 +20,6 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr const char* kWhere = "hard-polyhedron MD";
 
-bool finite(const Vec3& a) {
-  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
-
 // A periodic shift (each component -1, 0, 1) in an Event's 16-bit detail field.
 std::int16_t encode_shift(const CellCoord& s) {
   return static_cast<std::int16_t>(9 * (s[0] + 1) + 3 * (s[1] + 1) + (s[2] + 1));
@@ -93,8 +89,10 @@ HardPolyhedronMD::HardPolyhedronMD(const ConvexPolyhedron& shape, double mass, c
                 kWhere);
   for (int d = 0; d < 3; ++d)
     if (!box_.periodic(d))
-      throw Error(fmt::format("axis {} is not periodic", "xyz"[d]), kWhere,
-                  "make every axis of the box periodic (walls are not implemented)");
+      throw Error(fmt::format("axis {} is not periodic; the hard-polyhedron engine simulates "
+                              "periodic boxes only, with no walls",
+                              "xyz"[d]),
+                  kWhere, "make every axis of the box periodic");
   tolerance_ = options_.contact_tolerance * shape_.circumradius();
   if (!(tolerance_ > 0.0))
     throw Error(fmt::format("contact_tolerance {} is not positive", options_.contact_tolerance),
@@ -107,8 +105,8 @@ HardPolyhedronMD::HardPolyhedronMD(const ConvexPolyhedron& shape, double mass, c
   image_.assign(n, Image{0, 0, 0});
   for (std::size_t i = 0; i < n; ++i) {
     const Quat q = start.orientations[i];
-    if (!finite(start.positions[i]) || !finite(start.velocities[i]) ||
-        !finite(start.angular_velocities[i]) || !std::isfinite(q.w) || !(norm(q) > 0.0))
+    if (!is_finite(start.positions[i]) || !is_finite(start.velocities[i]) ||
+        !is_finite(start.angular_velocities[i]) || !std::isfinite(q.w) || !(norm(q) > 0.0))
       throw Error("non-finite position, velocity, angular velocity or orientation",
                   fmt::format("{} (body {})", kWhere, i));
     flight_[i] = {start.positions[i], 0.0, start.velocities[i], normalised(q),

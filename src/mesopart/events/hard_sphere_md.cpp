@@ -20,10 +20,6 @@ namespace {
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
 constexpr const char* kWhere = "hard-sphere MD";
 
-bool finite(const Vec3& a) {
-  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
-
 /// Earliest t >= 0 with |d + v t| = sigma + g t, approaching: the roots of
 /// A t^2 + 2 B t + C = 0 with A = v.v - g^2, B = d.v - sigma g, C = d.d - sigma^2.
 /// g = 0 is the plain hard-sphere case (a collision needs B = r.v < 0). Each root is taken in
@@ -86,7 +82,7 @@ void HardSphereMD::validate_start(const System& system) const {
   for (int d = 0; d < 3; ++d)
     if (!system.box.periodic(d))
       throw Error(fmt::format("axis {} is not periodic; the hard-sphere engine needs a periodic "
-                              "box on all three axes (reflecting walls are not implemented)",
+                              "box on all three axes (it has no reflecting walls)",
                               "xyz"[d]),
                   kWhere, "make every axis of the box periodic");
   for (std::size_t i = 0; i < p.n_local(); ++i) {
@@ -95,7 +91,8 @@ void HardSphereMD::validate_start(const System& system) const {
       throw Error(fmt::format("radius {} is not a positive finite number", p.radius[i]), who);
     if (!(p.mass[i] > 0.0) || !std::isfinite(p.mass[i]))
       throw Error(fmt::format("mass {} is not a positive finite number", p.mass[i]), who);
-    if (!finite(p.x[i]) || !finite(p.v[i])) throw Error("non-finite position or velocity", who);
+    if (!is_finite(p.x[i]) || !is_finite(p.v[i]))
+      throw Error("non-finite position or velocity", who);
   }
 }
 

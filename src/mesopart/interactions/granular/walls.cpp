@@ -20,10 +20,6 @@ constexpr std::uint32_t kNoLocal = std::numeric_limits<std::uint32_t>::max();
 /// Opposing walls: n_a . n_b below this.
 constexpr double kOpposingCosine = -0.999;
 
-bool finite(const Vec3& a) {
-  return std::isfinite(a.x) && std::isfinite(a.y) && std::isfinite(a.z);
-}
-
 std::string wall_where(const WallSpec& w) {
   return "wall." + w.name;
 }
@@ -69,16 +65,16 @@ Walls::Walls(ContactSettings settings, std::vector<GranularMaterial> species_mat
       if (walls_[j].name == w.name)
         throw Error(fmt::format("two walls are called '{}'", w.name), where,
                     "give each wall its own name");
-    if (!finite(w.point))
+    if (!is_finite(w.point))
       throw Error(fmt::format("point ({}, {}, {}) is not finite", w.point.x, w.point.y, w.point.z),
                   where + ".point");
     const double length = norm(w.normal);
-    if (!finite(w.normal) || !(length > 0))
+    if (!is_finite(w.normal) || !(length > 0))
       throw Error(fmt::format("normal ({}, {}, {}) must be a nonzero finite vector", w.normal.x,
                               w.normal.y, w.normal.z),
                   where + ".normal", "the normal points from the wall into the particles' side");
     w.normal /= length;
-    if (!finite(w.velocity))
+    if (!is_finite(w.velocity))
       throw Error(fmt::format("velocity ({}, {}, {}) is not finite", w.velocity.x, w.velocity.y,
                               w.velocity.z),
                   where + ".velocity");
