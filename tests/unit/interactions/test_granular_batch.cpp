@@ -306,9 +306,10 @@ TEST(GranularBatch, HasAnAvx2VariantWhereTheCpuHasAvx2) {
 // tallies as the reference variant (contact_force() per contact), bit for bit: the kernel does
 // the reference's operations in the reference's order. (Were that order ever changed, the
 // kernel would still be right to round-off, which the test above checks; this one would then
-// say that trajectories are no longer those of the reference.)
+// say that trajectories are no longer those of the reference.) The loop's software prefetch
+// (forced on here: it is automatic only for large systems) must change no bit either.
 TEST(GranularBatch, GranularPairGivesTheReferenceBitsWithEveryVariant) {
-  auto run = [](BatchIsa isa) {
+  auto run = [](BatchIsa isa, GranularPair::Prefetch prefetch = GranularPair::Prefetch::never) {
     System system;
     system.box = Box::cube(6.0);
     system.species.add({"A", 1.0, 0.5});
@@ -337,6 +338,7 @@ TEST(GranularBatch, GranularPairGivesTheReferenceBitsWithEveryVariant) {
         {material(1e6, 0.3, 0.7, 0.5, 0.4, 0.0), material(3e6, 0.25, 0.5, 0.3, 0.2, 0.0)},
         {false, true});
     pair.set_batch_isa(isa);
+    pair.set_prefetch(prefetch);
     std::vector<Vec3> out;
     for (int step = 0; step < 3; ++step) {
       system.particles.zero_forces();
@@ -353,14 +355,16 @@ TEST(GranularBatch, GranularPairGivesTheReferenceBitsWithEveryVariant) {
   };
   const std::vector<Vec3> want = run(BatchIsa::reference);
   ASSERT_GT(want.size(), 0u);
-  for (const BatchIsa isa : isas()) {
-    SCOPED_TRACE(isa == BatchIsa::avx2 ? "avx2" : "portable");
-    const std::vector<Vec3> got = run(isa);
-    ASSERT_EQ(got.size(), want.size());
-    double largest = 0.0;
-    for (std::size_t k = 0; k < got.size(); ++k) largest = std::max(largest, norm(want[k]));
-    for (std::size_t k = 0; k < got.size(); ++k)
-      ASSERT_LE(norm(got[k] - want[k]), 1e-12 * largest) << "entry " << k;
-    EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(Vec3)), 0);
-  }
+  for (const auto prefetch : {GranularPair::Prefetch::never, GranularPair::Prefetch::always})
+    for (const BatchIsa isa : isas()) {
+      SCOPED_TRACE(isa == BatchIsa::avx2 ? "avx2" : "portable");
+      SCOPED_TRACE(prefetch == GranularPair::Prefetch::always ? "prefetching" : "no prefetch");
+      const std::vector<Vec3> got = run(isa, prefetch);
+      ASSERT_EQ(got.size(), want.size());
+      double largest = 0.0;
+      for (std::size_t k = 0; k < got.size(); ++k) largest = std::max(largest, norm(want[k]));
+      for (std::size_t k = 0; k < got.size(); ++k)
+        ASSERT_LE(norm(got[k] - want[k]), 1e-12 * largest) << "entry " << k;
+      EXPECT_EQ(std::memcmp(got.data(), want.data(), got.size() * sizeof(Vec3)), 0);
+    }
 }

@@ -73,6 +73,13 @@ class GranularPair final : public Interaction {
   void set_batch_isa(BatchIsa isa);
   BatchIsa batch_isa() const { return batch_isa_; }
 
+  /// Whether the contact loop prefetches its neighbours' data: `automatic` (the default) does
+  /// when the particle arrays and the list exceed kPrefetchWorkingSet. Prefetching changes no
+  /// result, only the time a step takes; always/never let a test or a benchmark choose.
+  enum class Prefetch { automatic, always, never };
+  void set_prefetch(Prefetch mode) { prefetch_ = mode; }
+  Prefetch prefetch() const { return prefetch_; }
+
   const ContactSettings& settings() const { return settings_; }
   const std::vector<GranularMaterial>& materials() const { return materials_; }
   const PairTable<ContactPairConstants>& pair_constants() const { return constants_; }
@@ -93,6 +100,14 @@ class GranularPair final : public Interaction {
   const std::vector<Vec3>& last_tangential_forces() const { return last_ft_; }
 
  private:
+  // The contact loop prefetches its neighbours' data when the particle arrays and the list
+  // exceed this estimate of the cache one core can count on (the memory a step streams through:
+  // x, v, omega, f, torque, radius, mass per particle; neighbour index and history per entry).
+  static constexpr std::size_t kPrefetchWorkingSet = std::size_t{8} << 20;
+  static constexpr std::size_t kBytesPerParticle = 5 * sizeof(Vec3) + 2 * sizeof(double);
+  static constexpr std::size_t kBytesPerEntry = sizeof(std::uint32_t) + sizeof(Vec3);
+  static constexpr std::uint32_t kPrefetchAhead = 32;  // list entries: ~5 rows of a bed
+
   void compute_impl(System& system, const NeighborList& list, const ForceFlags& flags,
                     ForceTally& tally);
   /// Builds the loop's working copy (work_*) for a half list from history_.
@@ -108,6 +123,7 @@ class GranularPair final : public Interaction {
   std::vector<BatchLawConstants> batch_laws_;              ///< per (si, sj), row-major
   std::vector<ContactPairConstants> pair_constants_flat_;  ///< constants_ as batch_laws_
   BatchIsa batch_isa_ = BatchIsa::portable;
+  Prefetch prefetch_ = Prefetch::automatic;
   mutable ContactHistory history_;
   // A half list's loop reads the list and the histories in its own order: z layer by layer,
   // rows in layer_rows() order (the order the loop visits them). This working copy holds the
