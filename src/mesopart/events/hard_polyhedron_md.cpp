@@ -139,11 +139,13 @@ HardPolyhedronMD HardPolyhedronMD::cube_lattice(double edge, const LatticeStartP
     throw Error(fmt::format("bodies_per_axis {} is below 1", params.bodies_per_axis), kWhere);
   if (!(params.kT > 0.0) || !std::isfinite(params.kT))
     throw Error(fmt::format("kT {} is not positive", params.kT), kWhere);
+  if (!(params.mass > 0.0) || !std::isfinite(params.mass))
+    throw Error(fmt::format("mass {} is not a positive finite number", params.mass), kWhere);
   const ConvexPolyhedron cube = ConvexPolyhedron::cube(edge);
   const int per_axis = params.bodies_per_axis;
   const double spacing = edge / std::cbrt(phi);
   const Box box = Box::cube(per_axis * spacing);
-  const double mass = 1.0;
+  const double mass = params.mass;
   const double inertia = cube.inertia_tensor(mass)(0, 0);
 
   HardPolyhedronStart start;

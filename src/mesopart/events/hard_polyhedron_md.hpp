@@ -55,6 +55,7 @@ struct LatticeStartParams {
   double packing_fraction = 0.3;
   double kT = 1.0;
   std::uint64_t seed = 1;
+  double mass = 1.0;  ///< of each cube (the inertia follows: a solid cube, m a^2 / 6)
 };
 
 /// One collision, for observers: time, the pair (body indices), the impulse on a (b gets its
@@ -81,10 +82,10 @@ class HardPolyhedronMD : public EventEngineCore<HardPolyhedronMD> {
   HardPolyhedronMD(const ConvexPolyhedron& shape, double mass, const Box& box,
                    const HardPolyhedronStart& start, HardPolyhedronOptions options = {});
 
-  /// N = n^3 cubes of edge `edge` and unit mass from the lattice start (see LatticeStartParams):
-  /// velocities and angular velocities Gaussian from CounterRng(seed, initial_velocities, 0,
-  /// body index), total momentum removed, then translation and rotation each rescaled so that
-  /// T_trans = T_rot = kT exactly. Throws Error for phi outside (0, 1) or n < 1.
+  /// N = n^3 cubes of edge `edge` and mass `params.mass` from the lattice start (see
+  /// LatticeStartParams): velocities and angular velocities Gaussian from CounterRng(seed,
+  /// initial_velocities, 0, body index), total momentum removed, then translation and rotation each
+  /// rescaled so that T_trans = T_rot = kT exactly. Throws Error for phi outside (0, 1) or n < 1.
   static HardPolyhedronMD cube_lattice(double edge, const LatticeStartParams& params,
                                        HardPolyhedronOptions options = {});
 

@@ -47,8 +47,8 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
   const bool cubes = config.shape == "cube";
   if (cubes) {
     for (const char* key :
-         {"radius", "start_packing_fraction", "growth_rate", "density", "radius_distribution",
-          "large_radius", "large_fraction", "lognormal_sigma"})
+         {"radius", "start_packing_fraction", "growth_rate", "radius_distribution", "large_radius",
+          "large_fraction", "lognormal_sigma"})
       t.forbid(key, "it is used only with shape = \"sphere\"");
   } else {
     t.forbid("edge", "it is used only with shape = \"cube\"");
@@ -79,10 +79,9 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
                          "simple-cubic lattice",
                          t.key_path("count"), count),
              fmt::format("use {} or {}", n * n * n, (n + 1) * (n + 1) * (n + 1)));
-    if (mass != 1.0)
-      t.fail("mass", "hard cubes have unit mass in this version (the lattice builder's)",
-             "leave mass out: kT and lengths set the units");
     LatticeStartParams params;
+    const auto density = t.find<double>("density", Range::positive());
+    params.mass = density ? *density * edge * edge * edge : mass;
     params.bodies_per_axis = n;
     params.packing_fraction = phi;
     params.kT = kT;

@@ -89,6 +89,23 @@ sample_every = 0.25
   EXPECT_GT(last.collisions, 10u);
   EXPECT_NEAR(last.temperature, 1.0, 1e-9);
   EXPECT_GT(last.rotational_temperature, 0.0);
+  EXPECT_EQ(sim.cubes()->mass(), 1.0);
+}
+
+TEST(ConfigEventDriven, CubesTakeAMassOrADensity) {
+  const std::string text = R"([event_driven]
+shape = "cube"
+count = 27
+packing_fraction = 0.2
+edge = 2.0
+time = 1.0
+)";
+  EventDrivenConfig heavy = build_text(replace_first(text, "edge = 2.0", "edge = 2.0\nmass = 3.5"));
+  EXPECT_EQ(heavy.simulation->cubes()->mass(), 3.5);
+  EventDrivenConfig dense =
+      build_text(replace_first(text, "edge = 2.0", "edge = 2.0\ndensity = 0.5"));
+  EXPECT_DOUBLE_EQ(dense.simulation->cubes()->mass(), 0.5 * 8.0);
+  EXPECT_NEAR(dense.simulation->sample().temperature, 1.0, 1e-12);
 }
 
 TEST(ConfigEventDriven, BinaryMixturesTakeTheParticleSizeKeysAndMassesFromADensity) {

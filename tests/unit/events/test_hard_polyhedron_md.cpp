@@ -159,6 +159,39 @@ TEST(HardPolyhedronMD, IterationCapOnlyAddsRechecksNotDifferentPhysics) {
   }
 }
 
+TEST(HardPolyhedronMD, HeavierCubesRunTheUnitMassFluidSlowedBySqrtMass) {
+  // Mass 4 at the same kT: every velocity and angular velocity is half the unit-mass one (the
+  // inertia is the solid cube's, m a^2 / 6), so the same collisions happen at twice the times.
+  // A factor 4 (a power of two) makes the scaling exact in floating point.
+  const LatticeStartParams light{
+      .bodies_per_axis = 4, .packing_fraction = 0.35, .kT = 1.0, .seed = 3, .mass = 1.0};
+  LatticeStartParams heavy = light;
+  heavy.mass = 4.0;
+  HardPolyhedronMD a = HardPolyhedronMD::cube_lattice(1.0, light);
+  HardPolyhedronMD b = HardPolyhedronMD::cube_lattice(1.0, heavy);
+  EXPECT_EQ(b.mass(), 4.0);
+  EXPECT_NEAR(b.translational_temperature(), 1.0, 1e-14);
+  EXPECT_NEAR(b.rotational_temperature(), 1.0, 1e-14);
+  std::vector<PolyhedronCollisionRecord> log_a, log_b;
+  a.set_collision_observer([&](const PolyhedronCollisionRecord& c) { log_a.push_back(c); });
+  b.set_collision_observer([&](const PolyhedronCollisionRecord& c) { log_b.push_back(c); });
+  a.run_collisions(300);
+  b.run_collisions(300);
+  ASSERT_EQ(log_a.size(), 300u);
+  ASSERT_EQ(log_b.size(), 300u);
+  for (std::size_t k = 0; k < 300; ++k) {
+    ASSERT_EQ(std::minmax(log_a[k].a, log_a[k].b), std::minmax(log_b[k].a, log_b[k].b))
+        << "collision " << k;
+    ASSERT_NEAR(log_b[k].time, 2.0 * log_a[k].time, 1e-9 * log_b[k].time) << "collision " << k;
+    // The impulse is m times a velocity change: 4 x 1/2.
+    ASSERT_LT(norm(log_b[k].impulse_on_a - 2.0 * log_a[k].impulse_on_a),
+              1e-9 * norm(log_b[k].impulse_on_a))
+        << "collision " << k;
+  }
+  EXPECT_NEAR(b.temperature(), 1.0, 1e-12);
+  EXPECT_THROW(HardPolyhedronMD::cube_lattice(1.0, {.mass = 0.0}), Error);
+}
+
 TEST(HardPolyhedronMD, FluidMeltsWithoutOverlapsConservingAndReachingEquipartition) {
   // 125 aligned cubes at phi = 0.35, T_trans = T_rot = 1 at the start, melted by 2 10^4
   // collisions (~320 per cube).
