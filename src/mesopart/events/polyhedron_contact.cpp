@@ -13,12 +13,52 @@ namespace mesopart {
 
 namespace {
 
+/// Up to N elements in place, more on the heap: the per-vertex scratch of one query, so
+/// that a prediction step (two placed bodies, two vertex-motion lists) does not allocate for
+/// shapes with at most N vertices (a cube has 8). Not copyable: data_ may point into itself.
+template <class T, std::size_t N>
+class InlineVector {
+ public:
+  InlineVector() = default;
+  InlineVector(const InlineVector&) = delete;
+  InlineVector& operator=(const InlineVector&) = delete;
+  void reserve(std::size_t n) {
+    if (n > N) {
+      heap_.reserve(n);
+      data_ = heap_.data();
+    }
+  }
+  void push_back(const T& value) {
+    if (data_ == local_.data() && size_ == N) {  // first overflow: move to the heap
+      heap_.assign(local_.begin(), local_.end());
+      data_ = heap_.data();
+    }
+    if (data_ != local_.data()) {
+      heap_.push_back(value);
+      data_ = heap_.data();
+    } else {
+      local_[size_] = value;
+    }
+    ++size_;
+  }
+  std::size_t size() const { return size_; }
+  const T& operator[](std::size_t k) const { return data_[k]; }
+  const T* begin() const { return data_; }
+  const T* end() const { return data_ + size_; }
+
+ private:
+  std::array<T, N> local_;
+  std::vector<T> heap_;
+  T* data_ = local_.data();
+  std::size_t size_ = 0;
+};
+
 /// A shape placed in space: its vertices in the space frame, computed once per query.
 struct PlacedBody {
   const ConvexPolyhedron& shape;
   Mat3 rotation;  // body -> space
   Vec3 centre;
-  std::vector<Vec3> vertices;
+  InlineVector<Vec3, 16> vertices;
 
   PlacedBody(const ConvexPolyhedron& s, const BodyPose& pose)
       : shape(s), rotation(to_rotation_matrix(pose.orientation)), centre(pose.position) {
@@ -444,11 +484,11 @@ double guaranteed_gap_time(const PlacedBody& a, const FreeFlight& fa, const Plac
   struct VertexMotion {
     double height, rate, rate_bound, curvature_bound;
   };
-  auto motions = [&](const PlacedBody& body, const FreeFlight& f, double sign) {
+  using Motions = InlineVector<VertexMotion, 16>;
+  auto motions = [&](const PlacedBody& body, const FreeFlight& f, double sign, Motions& out) {
     const double spin = norm(f.angular_velocity);
     const Vec3 axis = spin > 0.0 ? f.angular_velocity / spin : Vec3{};
     const double spin_across_n = norm(cross(n, f.angular_velocity));
-    std::vector<VertexMotion> out;
     out.reserve(body.vertices.size());
     for (const Vec3& x : body.vertices) {
       const Vec3 r = x - body.centre;
@@ -457,9 +497,10 @@ double guaranteed_gap_time(const PlacedBody& a, const FreeFlight& fa, const Plac
       out.push_back({sign * dot(n, x), sign * dot(n, f.velocity + cross(f.angular_velocity, r)),
                      sign * dot(n, f.velocity) + spin_across_n * r_perp, spin * spin * r_perp});
     }
-    return out;
   };
-  const std::vector<VertexMotion> ma = motions(a, fa, 1.0), mb = motions(b, fb, -1.0);
+  Motions ma, mb;
+  motions(a, fa, 1.0, ma);
+  motions(b, fb, -1.0, mb);
   double step = std::numeric_limits<double>::infinity();
   for (const VertexMotion& i : ma)
     for (const VertexMotion& j : mb) {
@@ -483,9 +524,19 @@ double guaranteed_gap_time(const PlacedBody& a, const FreeFlight& fa, const Plac
   return step;
 }
 
+/// Gaps above this fraction of the bodies' scale skip the axis test in placed_distance.
+constexpr double kAxisTestBelow = 1e-6;
+
 SeparationDistance placed_distance(const PlacedBody& placed_a, const PlacedBody& placed_b,
                                    double accuracy) {
   SeparationDistance d = gjk(placed_a, placed_b, accuracy);
+  // GJK's lower bound is a separating plane's gap (the support of A - B along -v): well above
+  // round-off it proves the bodies apart, and GJK on polytopes has then converged to the
+  // distance, which no face or edge axis exceeds. The axis test matters only near contact,
+  // where GJK's direction is round-off; skipping it elsewhere saves ~1/4 of a prediction.
+  const double scale = placed_a.shape.circumradius() + placed_b.shape.circumradius() +
+                       norm(placed_b.centre - placed_a.centre);
+  if (!d.overlapping && d.lower > kAxisTestBelow * scale) return d;
   const AxisSeparation axis = axis_test(placed_a, placed_b);
   d.overlapping = axis.overlapping;  // the axis test is the exact overlap criterion
   if (d.overlapping) {
