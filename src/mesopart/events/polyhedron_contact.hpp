@@ -58,8 +58,9 @@ struct SeparationDistance {
   Vec3 direction;            // unit, from a towards b, along which the gap `lower` was measured
 };
 /// GJK on the Minkowski difference, stopped when upper - lower <= accuracy (absolute length);
-/// the lower bound is also raised to the separating-axis gap, which stays exact near contact
-/// where GJK's direction is dominated by round-off.
+/// near contact (a GJK gap below 1e-6 of the bodies' scale) the lower bound is also raised to
+/// the separating-axis gap, which stays exact where GJK's direction is dominated by round-off,
+/// and the axis test decides overlap. Farther apart GJK's separating-plane gap is the bound.
 SeparationDistance distance(const ConvexPolyhedron& a, const BodyPose& pose_a,
                             const ConvexPolyhedron& b, const BodyPose& pose_b,
                             double accuracy = 1e-12);
