@@ -214,8 +214,8 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   // local, not in the batch, so that it is not a store-to-load chain through memory.
   // Row i's entries are nbr_w[w0 ..) and history[w0 ..), as many as the list's row i.
   // Software prefetch, kPrefetchAhead list entries ahead, of the neighbour's position,
-  // velocity, spin, force and torque (the 24-byte Vec3 can straddle two cache lines: both are
-  // fetched). Worth it only when the particle data and the list do not fit the cache: at 10^5
+  // velocity, spin, force, torque, radius and mass (the 24-byte Vec3 can straddle two cache
+  // lines: both are fetched). Worth it only when the particle data and the list do not fit the cache: at 10^5
   // spheres (~30 MB) it takes ~13% off a step, at 10^4 (~3 MB, cache resident) it adds ~5%.
   const std::uint32_t n_entries = static_cast<std::uint32_t>(list.n_pairs());
   const std::size_t working_set = list.rows() * kBytesPerParticle + n_entries * kBytesPerEntry;
@@ -253,6 +253,8 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
           fetch(ws, std::integral_constant<int, 0>{});
           fetch(f, std::integral_constant<int, 1>{});
           fetch(torque, std::integral_constant<int, 1>{});
+          __builtin_prefetch(rs + ahead);
+          __builtin_prefetch(ms + ahead);
         }
       }
       const Vec3 d = pos_i - xs[j];
