@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <array>
+#include <cassert>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -13,33 +14,22 @@ namespace mesopart {
 
 namespace {
 
-/// Up to N elements in place, more on the heap: the per-vertex scratch of one query, so
-/// that a prediction step (two placed bodies, two vertex-motion lists) does not allocate for
-/// shapes with at most N vertices (a cube has 8). Not copyable: data_ may point into itself.
+/// A fixed-capacity scratch array, in place when the capacity is at most N, else on the heap:
+/// the per-vertex scratch of one query, so that a prediction step (two placed bodies, two
+/// vertex-motion lists) does not allocate for shapes with at most N vertices (a cube has 8).
+/// Not copyable: data_ may point into itself.
 template <class T, std::size_t N>
-class InlineVector {
+class ScratchArray {
  public:
-  InlineVector() = default;
-  InlineVector(const InlineVector&) = delete;
-  InlineVector& operator=(const InlineVector&) = delete;
-  void reserve(std::size_t n) {
-    if (n > N) {
-      heap_.reserve(n);
-      data_ = heap_.data();
-    }
-  }
+  explicit ScratchArray(std::size_t capacity)
+      : heap_(capacity > N ? capacity : 0),
+        data_(capacity > N ? heap_.data() : local_.data()),
+        capacity_(capacity) {}
+  ScratchArray(const ScratchArray&) = delete;
+  ScratchArray& operator=(const ScratchArray&) = delete;
   void push_back(const T& value) {
-    if (data_ == local_.data() && size_ == N) {  // first overflow: move to the heap
-      heap_.assign(local_.begin(), local_.end());
-      data_ = heap_.data();
-    }
-    if (data_ != local_.data()) {
-      heap_.push_back(value);
-      data_ = heap_.data();
-    } else {
-      local_[size_] = value;
-    }
-    ++size_;
+    assert(size_ < capacity_);
+    data_[size_++] = value;
   }
   std::size_t size() const { return size_; }
   const T& operator[](std::size_t k) const { return data_[k]; }
@@ -49,7 +39,8 @@ class InlineVector {
  private:
   std::array<T, N> local_;
   std::vector<T> heap_;
-  T* data_ = local_.data();
+  T* data_;
+  std::size_t capacity_;
   std::size_t size_ = 0;
 };
 
@@ -58,11 +49,13 @@ struct PlacedBody {
   const ConvexPolyhedron& shape;
   Mat3 rotation;  // body -> space
   Vec3 centre;
-  InlineVector<Vec3, 16> vertices;
+  ScratchArray<Vec3, 16> vertices;
 
   PlacedBody(const ConvexPolyhedron& s, const BodyPose& pose)
-      : shape(s), rotation(to_rotation_matrix(pose.orientation)), centre(pose.position) {
-    vertices.reserve(s.vertices().size());
+      : shape(s),
+        rotation(to_rotation_matrix(pose.orientation)),
+        centre(pose.position),
+        vertices(s.vertices().size()) {
     for (const Vec3& v : s.vertices()) vertices.push_back(centre + mat_vec(rotation, v));
   }
   Vec3 to_space_direction(const Vec3& d) const { return mat_vec(rotation, d); }
@@ -484,12 +477,11 @@ double guaranteed_gap_time(const PlacedBody& a, const FreeFlight& fa, const Plac
   struct VertexMotion {
     double height, rate, rate_bound, curvature_bound;
   };
-  using Motions = InlineVector<VertexMotion, 16>;
+  using Motions = ScratchArray<VertexMotion, 16>;
   auto motions = [&](const PlacedBody& body, const FreeFlight& f, double sign, Motions& out) {
     const double spin = norm(f.angular_velocity);
     const Vec3 axis = spin > 0.0 ? f.angular_velocity / spin : Vec3{};
     const double spin_across_n = norm(cross(n, f.angular_velocity));
-    out.reserve(body.vertices.size());
     for (const Vec3& x : body.vertices) {
       const Vec3 r = x - body.centre;
       const double r_perp = norm(r - dot(r, axis) * axis);
@@ -498,7 +490,7 @@ double guaranteed_gap_time(const PlacedBody& a, const FreeFlight& fa, const Plac
                      sign * dot(n, f.velocity) + spin_across_n * r_perp, spin * spin * r_perp});
     }
   };
-  Motions ma, mb;
+  Motions ma(a.vertices.size()), mb(b.vertices.size());
   motions(a, fa, 1.0, ma);
   motions(b, fb, -1.0, mb);
   double step = std::numeric_limits<double>::infinity();

@@ -187,6 +187,8 @@ TEST(Distance, IsALowerBoundOfSampledSurfaceDistancesForRandomPoses) {
     EXPECT_LE(d.lower, exact + 1e-14) << trial;
     EXPECT_GE(d.upper, exact - 1e-14) << trial;
     EXPECT_NEAR(d.upper, exact, 1e-11) << trial;
+    // Far from contact the lower bound is GJK's alone (no axis test): it has converged too.
+    EXPECT_NEAR(d.lower, exact, 1e-11) << trial;
     EXPECT_LE(sat.separation, exact + 1e-14) << trial;
     EXPECT_NEAR(norm(d.point_b - d.point_a), d.upper, 1e-14);
     const std::vector<Vec3> on_a = surface_samples(cube, a, 120, rng);
@@ -342,6 +344,23 @@ TEST(PredictCollision, MatchesFineSteppingForCubesMeetingOctahedra) {
   const ConvexPolyhedron octahedron = ConvexPolyhedron::from_vertices(octa_points);
   check_against_stepping(0.0, 21, 40, 2e-3, octahedron);
   check_against_stepping(4.0, 22, 40, 2e-3, octahedron);
+}
+
+TEST(PredictCollision, MatchesFineSteppingForAShapeWithMoreVerticesThanTheInPlaceScratch) {
+  // A truncated octahedron: the 24 permutations of (0, +-1, +-2), isotropic inertia. Its
+  // vertices overflow the 16 a prediction keeps in place, so the heap path is the one used.
+  std::vector<Vec3> points;
+  const double s = 0.35;
+  for (const double a : {-1.0, 1.0})
+    for (const double b : {-2.0, 2.0}) {
+      points.push_back(Vec3{0, a, b} * s), points.push_back(Vec3{0, b, a} * s);
+      points.push_back(Vec3{a, 0, b} * s), points.push_back(Vec3{b, 0, a} * s);
+      points.push_back(Vec3{a, b, 0} * s), points.push_back(Vec3{b, a, 0} * s);
+    }
+  const ConvexPolyhedron truncated = ConvexPolyhedron::from_vertices(points);
+  ASSERT_EQ(truncated.vertices().size(), 24u);
+  check_against_stepping(0.0, 31, 30, 2e-3, truncated);
+  check_against_stepping(4.0, 32, 30, 2e-3, truncated);
 }
 
 TEST(PredictCollision, IterationCapReportsHowFarTheSearchGot) {
