@@ -215,8 +215,9 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   // Row i's entries are nbr_w[w0 ..) and history[w0 ..), as many as the list's row i.
   // Software prefetch, kPrefetchAhead list entries ahead, of the neighbour's position,
   // velocity, spin, force, torque, radius and mass (the 24-byte Vec3 can straddle two cache
-  // lines: both are fetched). Worth it only when the particle data and the list do not fit the cache: at 10^5
-  // spheres (~30 MB) it takes ~13% off a step, at 10^4 (~3 MB, cache resident) it adds ~5%.
+  // lines: both are fetched). Worth it only when the particle data and the list do not fit
+  // the cache: at 10^5 spheres (~30 MB) it takes 15-20% off a step, at 10^4 (~3 MB, cache
+  // resident) it would add 2-5% (docs/performance.md, granular section).
   const std::uint32_t n_entries = static_cast<std::uint32_t>(list.n_pairs());
   const std::size_t working_set = list.rows() * kBytesPerParticle + n_entries * kBytesPerEntry;
   const bool prefetch = prefetch_ == Prefetch::always ||
