@@ -145,18 +145,26 @@ TEST(DemContacts, FreeFall) {
   EXPECT_NEAR(p.v[0].z, -g * t, 1e-9);
 }
 
-// DEM-02: the linear spring-dashpot's restitution is exp(-pi zeta / sqrt(1 - zeta^2)) = e.
+// DEM-02: the linear spring-dashpot's restitution is e. Letting the damping pull
+// (limit_damping = false, LAMMPS's default), it is exp(-pi zeta / sqrt(1 - zeta^2)) = e for the
+// closed-form zeta and the contact lasts pi / sqrt(k/m* (1 - zeta^2)); a dry contact (the
+// default) ends as soon as the force would pull, with the damping calibrated to the same e.
 TEST(DemContacts, HookeRestitutionMatchesDampingRatio) {
   const double kn = 1.0e4;
-  for (const double e : {0.3, 0.7, 1.0}) {
-    const ContactPairConstants c = combine_materials(material(e), material(e));
-    const double tc = hooke_contact_time(kn, 0.5 * kMass, c.zeta);
-    const Impact r = head_on(settings(NormalModel::hooke, TangentialModel::none, kn), material(e),
-                             1.0, tc / 2000);
-    fmt::print("hooke e = {}: rebound {:.5f}, contact {:.5g} (analytic {:.5g})\n", e, r.rebound,
-               r.duration, tc);
-    EXPECT_NEAR(r.rebound, e, 2e-3);
-    EXPECT_NEAR(r.duration, tc, 2e-3 * tc);
+  for (const bool dry : {false, true}) {
+    for (const double e : {0.3, 0.7, 1.0}) {
+      const ContactPairConstants c = combine_materials(material(e), material(e));
+      const double tc = hooke_contact_time(kn, 0.5 * kMass, c.zeta);
+      ContactSettings cs = settings(NormalModel::hooke, TangentialModel::none, kn);
+      cs.limit_damping = dry;
+      const Impact r = head_on(cs, material(e), 1.0, tc / 2000);
+      fmt::print("hooke e = {}{}: rebound {:.5f}, contact {:.5g} (analytic, attracting {:.5g})\n",
+                 e, dry ? " (dry)" : "", r.rebound, r.duration, tc);
+      EXPECT_NEAR(r.rebound, e, 2e-3);
+      if (!dry) {
+        EXPECT_NEAR(r.duration, tc, 2e-3 * tc);
+      }
+    }
   }
 }
 
@@ -177,6 +185,23 @@ TEST(DemContacts, HertzDurationAndPeakForce) {
     EXPECT_NEAR(peak, peak_expected, 0.01 * peak_expected);
     EXPECT_NEAR(r.rebound / v, 1.0, 1e-4);
   }
+}
+
+// The Hertz law's restitution is the e that was set, at any impact speed, whether the damping
+// may pull (closed-form damping) or not (calibrated damping, the default).
+TEST(DemContacts, HertzRestitutionIsAsSetWithAndWithoutAttraction) {
+  const double m_star = 0.5 * kMass, r_star = 0.5 * kRadius;
+  for (const bool dry : {false, true})
+    for (const double e : {0.2, 0.8})
+      for (const double v : {0.1, 3.0}) {
+        const double tc = hertz_contact_time(m_star, r_star, e_star(), v);
+        ContactSettings cs = settings(NormalModel::hertz, TangentialModel::none);
+        cs.limit_damping = dry;
+        const Impact r = head_on(cs, material(e), v, tc / 2000);
+        fmt::print("hertz e = {}{} v = {}: rebound {:.5f}\n", e, dry ? " (dry)" : "", v,
+                   r.rebound / v);
+        EXPECT_NEAR(r.rebound / v, e, 2e-3 * e);
+      }
 }
 
 // The Kuwabara-Kono law's restitution falls with the impact speed (the hertz law's damping

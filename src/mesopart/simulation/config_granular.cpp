@@ -118,7 +118,7 @@ GranularParts read_granular(const TomlTable& root, const System& system,
   else
     t.forbid("kt_over_kn", "it is used only with tangential = \"linear\"");
   settings.tangential_damping = t.optional<bool>("tangential_damping", true);
-  settings.limit_damping = t.optional<bool>("limit_damping", false);
+  settings.limit_damping = t.optional<bool>("limit_damping", true);
 
   const int ns = system.species.size();
   std::vector<GranularMaterial> materials(static_cast<std::size_t>(ns));

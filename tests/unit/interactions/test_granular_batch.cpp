@@ -47,6 +47,7 @@ struct ContactInput {
 // What the reference gives for one contact.
 struct ContactOutput {
   Vec3 force, ft, torque_i, torque_j, xi;
+  Vec3 v_t;
   double fn = 0, energy = 0;
   bool sliding = false;
 };
@@ -70,6 +71,7 @@ ContactOutput reference(const ContactSettings& s, const ContactPairConstants& c,
   out.fn = cf.f_n;
   out.ft = cf.f_t;
   out.sliding = cf.sliding;
+  out.v_t = state.v_t;
   out.force = n * cf.f_n + cf.f_t;
   out.torque_i = -(cross(n, cf.f_t) * lever_i);
   out.torque_j = -(cross(n, cf.f_t) * lever_j);
@@ -173,7 +175,8 @@ std::vector<double> outputs(const ContactBatch& b) {
   for (int l = 0; l < b.count; ++l)
     for (const double v :
          {b.fx[l], b.fy[l], b.fz[l], b.fn[l], b.ftx[l], b.fty[l], b.ftz[l], b.tix[l], b.tiy[l],
-          b.tiz[l], b.tjx[l], b.tjy[l], b.tjz[l], b.xix[l], b.xiy[l], b.xiz[l], b.energy[l]})
+          b.tiz[l], b.tjx[l], b.tjy[l], b.tjz[l], b.xix[l], b.xiy[l], b.xiz[l], b.energy[l],
+          b.sliding[l], b.vtx[l], b.vty[l], b.vtz[l]})
       out.push_back(v);
   return out;
 }
@@ -194,17 +197,16 @@ TEST(GranularBatch, MatchesContactForceForEveryLaw) {
     s.limit_damping = law.limit_damping;
     for (const int n_species : {1, 2}) {
       std::vector<ContactPairConstants> pair_constants;
-      std::vector<BatchLawConstants> laws;
+      std::vector<LawConstants> laws;
       for (int a = 0; a < n_species; ++a)
         for (int b = 0; b < n_species; ++b) {
           pair_constants.push_back(combine_materials(materials[static_cast<std::size_t>(a)],
                                                      materials[static_cast<std::size_t>(b)]));
-          laws.push_back(batch_law_constants(s, pair_constants.back()));
+          laws.push_back(law_constants(s, pair_constants.back()));
         }
       ContactBatchParams params;
       params.settings = s;
       params.laws = laws.data();
-      params.pairs = pair_constants.data();
       params.uniform_law = n_species == 1;
       params.dt = dt;
       params.energy = true;
@@ -263,6 +265,9 @@ TEST(GranularBatch, MatchesContactForceForEveryLaw) {
             expect_close(Vec3{b.xix[l], b.xiy[l], b.xiz[l]}, want.xi, norm(want.xi) + 1e-300,
                          where + " history");
             expect_close(b.energy[l], want.energy, want.energy, where + " energy");
+            EXPECT_EQ(b.sliding[l] != 0.0, want.sliding) << where;
+            expect_close(Vec3{b.vtx[l], b.vty[l], b.vtz[l]}, want.v_t, norm(want.v_t) + 1e-300,
+                         where + " v_t");
           }
           results.push_back(outputs(b));
         }

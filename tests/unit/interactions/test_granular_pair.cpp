@@ -625,8 +625,8 @@ TEST(GranularPair, HistoryResetsWhenTheContactOpens) {
 
 TEST(GranularPair, SlidingContactIsTruncatedToKineticFriction) {
   // mu_s = mu_k: the fast shear slides at every step. mu_s > mu_k: it slides at the first step;
-  // the truncated spring (which includes the damping force) then holds less than mu_s f_n, so
-  // the next step may stick again (stick-slip), as the Coulomb rule says.
+  // the truncated spring then holds mu_k f_n < mu_s f_n, so the next step may stick again
+  // (stick-slip), as the Coulomb rule says.
   for (const double mu_s : {0.2, 0.3}) {
     SCOPED_TRACE(mu_s);
     GranularPair pair(hertz_mindlin(), {material(1e6, 0.8, mu_s, 0.2)}, {false});
@@ -641,16 +641,26 @@ TEST(GranularPair, SlidingContactIsTruncatedToKineticFriction) {
         EXPECT_NEAR(norm(rec.f_t), 0.2 * rec.f_n, 1e-12 * rec.f_n) << "step " << k;
       }
       EXPECT_LE(norm(rec.f_t), mu_s * rec.f_n * (1 + 1e-12));
-      // The spring is what the tangential force implies: -k_t xi - gamma_t v_t = f_t (for
-      // sphere 2 against sphere 1; the record is oriented from tag 1).
+      // The spring is what the tangential force implies (for sphere 2 against sphere 1; the
+      // record is oriented from tag 1): sliding, the spring alone carries it, -k_t xi = f_t;
+      // sticking, spring and dashpot, -k_t xi - gamma_t v_t = f_t.
       const ParticleData& p = sheared.rig.p();
       const Vec3 n = (p.x[1] - p.x[0]) / norm(p.x[1] - p.x[0]);
       const Vec3 v_rel = p.v[1] - p.v[0];
       const Vec3 v_t = v_rel - n * dot(v_rel, n);
       const double kt = 8.0 * c.g_star * std::sqrt(0.25 * rec.overlap);
-      const double gamma_t = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * std::sqrt(kt * 0.5);
-      const Vec3 spring = pair.history().find(2, 1) * (-kt) - v_t * gamma_t;
+      const double damping = law_constants(hertz_mindlin(), c).tangential_damping;
+      const double gamma_t = damping * std::sqrt(kt * 0.5);
+      if (k == 0 || mu_s == 0.2) {
+        EXPECT_TRUE(rec.sliding) << "step " << k;
+      }
+      const Vec3 spring =
+          pair.history().find(2, 1) * (-kt) - (rec.sliding ? Vec3{} : v_t * gamma_t);
       expect_near_vec(spring, -rec.f_t, 1e-9 * rec.f_n, "truncated spring");
+      // Friction on tag 1 opposes its slip against tag 2 (the record's v_t).
+      if (rec.sliding) {
+        EXPECT_LT(dot(rec.f_t, rec.v_t), 0.0);
+      }
     }
   }
   // With a large mu the same contact sticks and pushes much harder.
@@ -675,9 +685,9 @@ TEST(GranularPair, FrozenSpeciesHasInfiniteMassAndFrozenPairsDoNotInteract) {
   rig.p().add({3.99, 3.0, 2.01}, {0, 0, 0.0}, 7.0, 0.5, 1, 3);  // frozen, touching 2
   rig.build();
   rig.forces(pair);
-  const double zeta = combine_materials(m, m).zeta;
+  const double damping = law_constants(s, combine_materials(m, m)).normal_damping;
   // m* = the moving sphere's mass; v_n = -1.
-  const double f_n = 1e4 * 0.01 + 2.0 * zeta * std::sqrt(1e4 * 2.0);
+  const double f_n = 1e4 * 0.01 + damping * std::sqrt(1e4 * 2.0);
   EXPECT_NEAR(rig.p().f[0].z, f_n, 1e-12 * f_n);
   EXPECT_NEAR(rig.p().f[1].z, -f_n, 1e-12 * f_n);
   EXPECT_EQ(rig.p().f[2], Vec3{});  // frozen-frozen: no contact

@@ -249,11 +249,17 @@ TEST(Walls, HookeDropGivesTheRestitution) {
     const double m = 1e-3, r = 0.005, kn = 1e4, speed = 0.8;
     const double zeta = combine_materials(pm, wm).zeta;
     const double t_c = hooke_contact_time(kn, m, zeta);
-    const DropResult d = drop(hooke(kn, TangentialModel::linear), pm, wm, m, r, speed, t_c / 5000);
+    // The closed-form damping and contact time are those of a contact that may pull.
+    ContactSettings attracting = hooke(kn, TangentialModel::linear);
+    attracting.limit_damping = false;
+    const DropResult d = drop(attracting, pm, wm, m, r, speed, t_c / 5000);
     const double expected = std::exp(-std::numbers::pi * zeta / std::sqrt(1 - zeta * zeta));
     EXPECT_NEAR(expected, e, 1e-12);
     EXPECT_NEAR(d.rebound_speed / speed, e, 1e-3) << "e = " << e;
     EXPECT_NEAR(d.contact_time, t_c, 1e-3 * t_c);
+    // A dry contact (the default), with its calibrated damping, at the same restitution.
+    const DropResult dry = drop(hooke(kn, TangentialModel::linear), pm, wm, m, r, speed, t_c / 5000);
+    EXPECT_NEAR(dry.rebound_speed / speed, e, 1e-3) << "e = " << e;
   }
 }
 

@@ -52,7 +52,7 @@ void pad_batch(ContactBatch& b) {
 void evaluate_batch_reference(const ContactBatchParams& params, ContactBatch& b) {
   const ContactSettings& s = params.settings;
   for (int l = 0; l < b.count; ++l) {
-    const ContactPairConstants& c = params.pairs[params.uniform_law ? 0 : b.law[l]];
+    const LawConstants& c = params.laws[params.uniform_law ? 0 : b.law[l]];
     const Vec3 d{b.dx[l], b.dy[l], b.dz[l]};
     const double r = std::sqrt(norm2(d));
     const Vec3 n = d * (1.0 / r);
@@ -75,45 +75,16 @@ void evaluate_batch_reference(const ContactBatchParams& params, ContactBatch& b)
     b.xix[l] = xi.x, b.xiy[l] = xi.y, b.xiz[l] = xi.z;
     b.fx[l] = force.x, b.fy[l] = force.y, b.fz[l] = force.z;
     b.fn[l] = cf.f_n;
+    b.sliding[l] = cf.sliding ? 1.0 : 0.0;
+    b.vtx[l] = state.v_t.x, b.vty[l] = state.v_t.y, b.vtz[l] = state.v_t.z;
     b.ftx[l] = cf.f_t.x, b.fty[l] = cf.f_t.y, b.ftz[l] = cf.f_t.z;
     b.tix[l] = ti.x, b.tiy[l] = ti.y, b.tiz[l] = ti.z;
     b.tjx[l] = tj.x, b.tjy[l] = tj.y, b.tjz[l] = tj.z;
-    if (params.energy) {
-      const double delta = state.overlap;
-      const double root = std::sqrt(state.r_star * delta);
-      const double kn = s.normal == NormalModel::hooke ? s.kn : 2.0 * c.e_star * root;
-      double e = s.normal == NormalModel::hooke ? 0.5 * s.kn * delta * delta
-                                                : (8.0 / 15.0) * c.e_star * root * delta * delta;
-      if (s.tangential != TangentialModel::none) {
-        const double kt =
-            s.tangential == TangentialModel::mindlin ? 8.0 * c.g_star * root : s.kt_over_kn * kn;
-        e += 0.5 * kt * norm2(xi);
-      }
-      b.energy[l] = e;
-    }
+    if (params.energy) b.energy[l] = elastic_energy(s, c, state, cf.kt, xi);
   }
 }
 
 }  // namespace
-
-BatchLawConstants batch_law_constants(const ContactSettings& s, const ContactPairConstants& c) {
-  BatchLawConstants k;
-  k.two_e_star = 2.0 * c.e_star;
-  k.four_thirds_e_star = (4.0 / 3.0) * c.e_star;
-  k.eight_fifteenths_e_star = (8.0 / 15.0) * c.e_star;
-  // hertz: gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*); hooke: 2 zeta sqrt(k_n m*).
-  const double damping =
-      s.normal == NormalModel::hooke ? 2.0 * c.zeta : -2.0 * std::sqrt(5.0 / 6.0) * c.beta;
-  k.normal_damping = s.normal == NormalModel::hkk ? 0.0 : damping;
-  k.hkk_one_and_half_a = 1.5 * c.hkk_a;
-  k.kt_factor = s.tangential == TangentialModel::mindlin ? 8.0 * c.g_star : s.kt_over_kn;
-  if (s.tangential_damping && s.normal != NormalModel::hkk) k.tangential_damping = damping;
-  k.sqrt_kt_over_kn = s.tangential == TangentialModel::linear ? std::sqrt(s.kt_over_kn)
-                                                              : c.sqrt_mindlin_kt_over_hertz_kn;
-  k.mu_s = c.mu_s;
-  k.mu_k = c.mu_k;
-  return k;
-}
 
 bool batch_isa_available(BatchIsa isa) {
   if (isa != BatchIsa::avx2) return true;
@@ -130,8 +101,6 @@ BatchIsa best_batch_isa() {
 
 void evaluate_contact_batch(const ContactBatchParams& params, ContactBatch& batch, BatchIsa isa) {
   if (isa == BatchIsa::reference) {
-    if (!params.pairs)
-      throw Error("the reference contact kernel needs the pair constants", "pair.granular");
     evaluate_batch_reference(params, batch);
     return;
   }

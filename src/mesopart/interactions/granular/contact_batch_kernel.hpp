@@ -1,21 +1,25 @@
 // The batch contact kernel's body, for contact_batch.cpp (portable) and contact_batch_avx2.cpp
 // (included there after `#pragma GCC target("avx2")`, so that everything here compiles for
-// AVX2). Internal: include nowhere else. It has no includes of its own: an including file
-// includes what this needs (contact_batch.hpp, <cstring>) BEFORE any target pragma, because a
-// standard-library inline function first compiled under the pragma would be AVX2 code that
-// the linker may then pick for every caller. For the same reason everything here has internal
-// linkage (anonymous namespace): the two files' copies never merge.
+// AVX2). Internal: include nowhere else. Its only include is the law (contact_law.hpp, which
+// includes nothing): an including file includes what this needs (contact_batch.hpp, <cstring>)
+// BEFORE any target pragma, because a standard-library inline function first compiled under
+// the pragma would be AVX2 code that the linker may then pick for every caller. For the same
+// reason everything here has internal linkage (anonymous namespace), and the law's templates
+// are instantiated here only with this file's lane types: the two files' copies never merge.
 //
 // Lanes are GCC vector extensions (4 doubles): the operators are IEEE per lane, the ternary
 // `mask ? a : b` is a per-lane select, and `Sqrt` supplies the one operation C++ has no
 // operator for. Both variants compute the same operations in the same order, without FMA.
-// The order follows contact_force() and GranularPair's kinematics, except where constants of
-// the species pair are multiplied together in advance (BatchLawConstants).
+// The law is contact_law.hpp's, instantiated for lanes (contact_force() instantiates it for
+// doubles); the kinematics are GranularPair's, in the order of the reference twin
+// (contact_batch.cpp).
 
 // Without AVX, GCC notes that passing 32-byte vectors by value has an ABI of its own: these
 // functions have internal linkage and are inlined, so no ABI is ever involved.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
+
+#include "mesopart/interactions/granular/contact_law.hpp"
 
 namespace mesopart {
 namespace {
@@ -82,28 +86,45 @@ struct Lanes3 {
   return select(a <= zero, b, select(b <= zero, a, both));
 }
 
-/// The law constants of lanes l .. l + kLanes - 1 (a member of BatchLawConstants).
+/// The law constants of lanes l .. l + kLanes - 1 (a member of LawConstants).
 template <bool kUniform>
 [[gnu::always_inline]] inline Lanes law_lanes(const ContactBatchParams& params,
                                               const ContactBatch& b, int l,
-                                              double BatchLawConstants::*member) {
+                                              double LawConstants::*member) {
   if constexpr (kUniform) {
     return splat(params.laws[0].*member);
   } else {
-    const BatchLawConstants* t = params.laws;
+    const LawConstants* t = params.laws;
     const std::int32_t* k = b.law + l;
     return Lanes{t[k[0]].*member, t[k[1]].*member, t[k[2]].*member, t[k[3]].*member};
   }
 }
 
+/// contact_law.hpp's math policy for kLanes contacts at once.
+template <class Sqrt>
+struct LanesMath {
+  using Num = Lanes;
+  using Vec = Lanes3;
+  using Mask = LaneMask;
+  [[gnu::always_inline]] static Lanes splat(double a) { return ::mesopart::splat(a); }
+  [[gnu::always_inline]] static Lanes sqrt(Lanes a) { return Sqrt::apply(a); }
+  [[gnu::always_inline]] static Lanes select(LaneMask m, Lanes a, Lanes b) {
+    return ::mesopart::select(m, a, b);
+  }
+  [[gnu::always_inline]] static Lanes3 select(LaneMask m, const Lanes3& a, const Lanes3& b) {
+    return ::mesopart::select(m, a, b);
+  }
+};
+
 template <class Sqrt, NormalModel kNormal, TangentialModel kTangential, bool kUniform>
 void evaluate_batch_lanes(const ContactBatchParams& params, ContactBatch& b) {
+  using M = LanesMath<Sqrt>;
   const Lanes zero = splat(0.0), one = splat(1.0), half = splat(0.5);
   const Lanes dt = splat(params.dt);
   const bool limit_damping = params.settings.limit_damping;
   const Lanes hooke_kn = splat(params.settings.kn);
   for (int l = 0; l < b.count; l += kLanes) {
-    auto law = [&](double BatchLawConstants::*member) __attribute__((always_inline)) {
+    auto law = [&](double LawConstants::*member) __attribute__((always_inline)) {
       return law_lanes<kUniform>(params, b, l, member);
     };
     // Kinematics (GranularPair): n from j to i, contact point c midway through the overlap:
@@ -124,33 +145,17 @@ void evaluate_batch_lanes(const ContactBatchParams& params, ContactBatch& b) {
     const Lanes v_n = dot(v_rel, n);
     const Lanes3 v_t = v_rel - n * v_n;
 
-    // Normal force (normal_force()).
-    Lanes f_n, kn, root = zero, sqrt_k_m = zero;
-    if constexpr (kNormal == NormalModel::hooke) {
-      kn = hooke_kn;
-      sqrt_k_m = Sqrt::apply(hooke_kn * m_star);
-      f_n = hooke_kn * delta - law(&BatchLawConstants::normal_damping) * sqrt_k_m * v_n;
-    } else {
-      root = Sqrt::apply(r_star * delta);
-      kn = law(&BatchLawConstants::two_e_star) * root;
-      const Lanes elastic = law(&BatchLawConstants::four_thirds_e_star) * root;
-      if constexpr (kNormal == NormalModel::hertz) {
-        sqrt_k_m = Sqrt::apply(kn * m_star);
-        f_n = elastic * delta - law(&BatchLawConstants::normal_damping) * sqrt_k_m * v_n;
-      } else {  // hkk
-        f_n = elastic * (delta - law(&BatchLawConstants::hkk_one_and_half_a) * v_n);
-      }
-    }
-    if (limit_damping) f_n = select(f_n < zero, zero, f_n);
+    const contact_law::Normal<M> nt = contact_law::normal<M, kNormal>(
+        law, hooke_kn, limit_damping, delta, r_star, m_star, v_n);
 
-    store(b.fn + l, f_n);
+    store(b.fn + l, nt.f_n);
     store3(b.nx, b.ny, b.nz, l, n);
     store3(b.vtx, b.vty, b.vtz, l, v_t);
     store(b.lever_i + l, lever_i);
     store(b.lever_j + l, lever_j);
     store(b.delta + l, delta);
-    store(b.root + l, root);
-    store(b.sqrt_k_m + l, sqrt_k_m);
+    store(b.root + l, nt.root);
+    store(b.sqrt_k_m + l, nt.sqrt_k_m);
     store(b.r_star + l, r_star);
     store(b.m_star + l, m_star);
   }
@@ -158,78 +163,38 @@ void evaluate_batch_lanes(const ContactBatchParams& params, ContactBatch& b) {
   // each iteration's chain of square roots and divisions is half as long, so the CPU overlaps
   // more iterations.)
   for (int l = 0; l < b.count; l += kLanes) {
-    auto law = [&](double BatchLawConstants::*member) __attribute__((always_inline)) {
+    auto law = [&](double LawConstants::*member) __attribute__((always_inline)) {
       return law_lanes<kUniform>(params, b, l, member);
     };
-    const Lanes f_n = load(b.fn + l);
+    contact_law::Normal<M> nt;
+    nt.f_n = load(b.fn + l);
+    nt.root = load(b.root + l);
+    nt.sqrt_k_m = load(b.sqrt_k_m + l);
+    // The stiffness as normal() computed it (the same operation on the same operands).
+    if constexpr (kNormal == NormalModel::hooke)
+      nt.stiffness = hooke_kn;
+    else
+      nt.stiffness = law(&LawConstants::two_e_star) * nt.root;
     const Lanes3 n = load3(b.nx, b.ny, b.nz, l);
     const Lanes3 v_t = load3(b.vtx, b.vty, b.vtz, l);
     const Lanes lever_i = load(b.lever_i + l), lever_j = load(b.lever_j + l);
-    const Lanes delta = load(b.delta + l), root = load(b.root + l);
-    const Lanes sqrt_k_m = load(b.sqrt_k_m + l);
+    const Lanes delta = load(b.delta + l);
     const Lanes r_star = load(b.r_star + l), m_star = load(b.m_star + l);
-    Lanes kn;
-    if constexpr (kNormal == NormalModel::hooke)
-      kn = hooke_kn;
-    else
-      kn = law(&BatchLawConstants::two_e_star) * root;
 
     Lanes3 xi = load3(b.xix, b.xiy, b.xiz, l);
-    Lanes3 f_t{zero, zero, zero};
-    Lanes kt = zero;
-    if constexpr (kTangential == TangentialModel::none) {
-      xi = f_t;
-    } else {
-      // Rotate the history into the current tangent plane, keeping its length.
-      const Lanes len2 = dot(xi, xi);
-      const Lanes3 projected = xi - n * dot(xi, n);
-      const Lanes p2 = dot(projected, projected);
-      const Lanes3 rotated =
-          select(p2 > zero, projected * Sqrt::apply(len2 / p2), Lanes3{zero, zero, zero});
-      xi = select(len2 > zero, rotated, xi);
-      xi = xi + v_t * dt;
-
-      Lanes gamma_t;
-      if constexpr (kTangential == TangentialModel::mindlin) {
-        const Lanes a = kNormal == NormalModel::hooke ? Sqrt::apply(r_star * delta) : root;
-        kt = law(&BatchLawConstants::kt_factor) * a;
-        const Lanes sqrt_kt_m = kNormal == NormalModel::hooke
-                                    ? Sqrt::apply(kt * m_star)
-                                    : sqrt_k_m * law(&BatchLawConstants::sqrt_kt_over_kn);
-        gamma_t = law(&BatchLawConstants::tangential_damping) * sqrt_kt_m;
-      } else {  // linear
-        kt = law(&BatchLawConstants::kt_factor) * kn;
-        gamma_t = law(&BatchLawConstants::tangential_damping) *
-                  (sqrt_k_m * law(&BatchLawConstants::sqrt_kt_over_kn));
-      }
-      f_t = xi * (-kt) - v_t * gamma_t;
-      // Coulomb: slide at mu_k f_n above mu_s f_n, the spring truncated to match.
-      const Lanes ft_norm = Sqrt::apply(dot(f_t, f_t));
-      const Lanes fn_pos = select(f_n < zero, zero, f_n);
-      const LaneMask sliding = ft_norm > law(&BatchLawConstants::mu_s) * fn_pos;
-      const Lanes3 ft_slide =
-          select(ft_norm > zero, f_t * (law(&BatchLawConstants::mu_k) * fn_pos / ft_norm),
-                 Lanes3{zero, zero, zero});
-      const Lanes3 xi_slide = select(kt > zero, (ft_slide + v_t * gamma_t) * (splat(-1.0) / kt),
-                                     Lanes3{zero, zero, zero});
-      f_t = select(sliding, ft_slide, f_t);
-      xi = select(sliding, xi_slide, xi);
-    }
+    const contact_law::Tangential<M> tt = contact_law::tangential<M, kNormal, kTangential>(
+        law, nt, delta, r_star, m_star, n, v_t, xi, dt);
 
     store3(b.xix, b.xiy, b.xiz, l, xi);
-    store3(b.fx, b.fy, b.fz, l, n * f_n + f_t);
-    store3(b.ftx, b.fty, b.ftz, l, f_t);
-    const Lanes3 n_cross_ft = cross(n, f_t);
+    store3(b.fx, b.fy, b.fz, l, n * nt.f_n + tt.f_t);
+    store3(b.ftx, b.fty, b.ftz, l, tt.f_t);
+    store(b.sliding + l, select(tt.sliding, one, zero));
+    const Lanes3 n_cross_ft = cross(n, tt.f_t);
     store3(b.tix, b.tiy, b.tiz, l, -(n_cross_ft * lever_i));
     store3(b.tjx, b.tjy, b.tjz, l, -(n_cross_ft * lever_j));
-    if (params.energy) {
-      // The normal spring plus the tangential spring with this step's k_t and xi.
-      Lanes e = kNormal == NormalModel::hooke
-                    ? half * hooke_kn * delta * delta
-                    : law(&BatchLawConstants::eight_fifteenths_e_star) * root * delta * delta;
-      if constexpr (kTangential != TangentialModel::none) e = e + half * kt * dot(xi, xi);
-      store(b.energy + l, e);
-    }
+    if (params.energy)
+      store(b.energy + l, contact_law::elastic_energy<M, kNormal, kTangential>(
+                              law, hooke_kn, delta, nt.root, tt.kt, xi));
   }
 }
 

@@ -1,7 +1,9 @@
-// Contact laws of frictional elastic spheres (DEM), as pure functions: one contact's normal
-// and tangential force from its overlap, relative velocity and tangential history. Shared by
-// sphere-sphere contacts (GranularPair), sphere-wall contacts (Walls) and the single-contact
-// verification tests, so every path uses one implementation of the physics.
+// Contact laws of frictional elastic spheres (DEM): the materials, the per-pair constants and
+// one contact's normal and tangential force from its overlap, relative velocity and tangential
+// history. The law itself is written once, in contact_law.hpp, as templates over the number
+// type; contact_force() here is its scalar instance (sphere-wall contacts, the batch kernel's
+// reference twin, the tests) and contact_batch_kernel.hpp its 4-lane instance (sphere-sphere
+// contacts). docs/input-reference.md ("Contact laws") gives the equations.
 //
 // Conventions: n points from j to i (n = (x_i - x_j)/|x_i - x_j|; for a wall, the wall's
 // normal into the domain), overlap delta = r_i + r_j - |x_i - x_j| > 0, v_n = (v_i - v_j).n
@@ -9,27 +11,29 @@
 // against j at the contact point. The force on i is F = f_n n + f_t; on j it is -F.
 //
 // Normal laws (per contact, with effective radius R*, mass m*, modulus E*):
-//   hooke: f_n = k_n delta - gamma_n v_n,  gamma_n = 2 zeta sqrt(k_n m*),
-//          zeta = -ln e / sqrt(pi^2 + ln^2 e)  ->  restitution exp(-pi zeta / sqrt(1-zeta^2)) = e
-//   hertz: f_n = (4/3) E* sqrt(R*) delta^(3/2) - gamma_n v_n,
-//          gamma_n = -2 sqrt(5/6) beta sqrt(S_n m*), S_n = 2 E* sqrt(R* delta),
-//          beta = ln e / sqrt(ln^2 e + pi^2)  (Tsuji et al. 1992 / LIGGGHTS hertz: e nearly
-//          independent of impact speed)
+//   hooke: f_n = k_n delta - gamma_n v_n,  gamma_n = D sqrt(k_n m*)
+//   hertz: f_n = (4/3) E* sqrt(R*) delta^(3/2) - gamma_n v_n,  gamma_n = D sqrt(S_n m*),
+//          S_n = 2 E* sqrt(R* delta)  (Tsuji et al. 1992: e independent of impact speed)
 //   hkk:   f_n = (4/3) E* sqrt(R*) (delta^(3/2) + (3/2) A sqrt(delta) d(delta)/dt)
 //          (Kuwabara & Kono 1987, Brilliantov et al. 1996: A is a dissipative time; the
 //          restitution falls with impact speed as 1 - c (A ...) v^(1/5) + ...)
-// With limit_damping the normal force is clamped at 0 (no attraction as the spheres part);
-// by default it is not, as in LAMMPS, so the hooke restitution is exactly the formula above.
+// D is the damping that gives the restitution e of the material pair (restitution_damping.hpp).
+// By default (limit_damping) f_n is clamped at 0: dry contacts never pull as the spheres part,
+// and D is calibrated for that; limit_damping = false lets the damping attract (LAMMPS's
+// default) with the closed-form D.
 //
-// Tangential (history xi: the tangential spring's elongation, rotated with the contact):
+// Tangential (history xi: the elastic elongation of the tangential spring, rotated with the
+// contact):
 //   linear:  k_t = kt_over_kn k_n (hooke) or kt_over_kn times the current normal stiffness;
 //   mindlin: k_t = 8 G* a, a = sqrt(R* delta) (Mindlin 1949, no-slip stiffness);
-//   f_t = -k_t xi - gamma_t v_t; gamma_t from the same damping ratio as the normal law
-//   (hooke: 2 zeta sqrt(k_t m*); hertz/mindlin: -2 sqrt(5/6) beta sqrt(S_t m*), S_t = 8 G* a;
-//   hkk: none). Coulomb with separate static and kinetic friction: the contact sticks while
-//   |f_t| <= mu_s f_n; above that it slides with |f_t| = mu_k f_n, and xi is truncated to what
-//   that force implies, xi = -(f_t + gamma_t v_t) / k_t, so the spring never stores more
-//   than friction can hold.
+//   gamma_t = D sqrt(k_t m*) (none for hkk or with tangential_damping = false).
+//   Trial: xi* = xi (rotated) + v_t dt, f* = -k_t xi* - gamma_t v_t.
+//   Stick, |f*| <= mu_s f_n: f_t = f*, xi = xi*.
+//   Slide, |f*| >  mu_s f_n: f_t = mu_k f_n f*/|f*| and xi = -f_t / k_t: the spring alone
+//   carries the friction force and the dashpot is off while the contact slides. So in gross
+//   sliding |f_t| = mu_k f_n exactly and f_t opposes the slip at every step (the stored
+//   elongation points along the slip; LAMMPS and LIGGGHTS store -(f_t + gamma_t v_t)/k_t
+//   instead, which at large slip points against it and lets friction push along the slip).
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -66,7 +70,9 @@ struct ContactSettings {
   double kn = 0.0;             ///< hooke: normal stiffness (force / length, > 0)
   double kt_over_kn = 2.0 / 7.0;  ///< linear tangential law: k_t / k_n
   bool tangential_damping = true;
-  bool limit_damping = false;  ///< clamp f_n >= 0
+  /// Clamp f_n >= 0: dry contacts never pull. The default; `false` lets the damping
+  /// attract at the end of a contact, as LAMMPS does by default.
+  bool limit_damping = true;
 };
 
 /// Constants of one material pair (precomputed once per pair of species, or species-wall).
@@ -120,111 +126,46 @@ struct ContactState {
 struct ContactForce {
   double f_n = 0.0;  ///< normal force on i along n (> 0 repulsive)
   Vec3 f_t;          ///< tangential force on i
+  double kt = 0.0;   ///< the tangential spring's stiffness this step (0 without one)
   bool sliding = false;
 };
 
-/// What normal_force() computed on the way that the tangential law reuses.
-struct NormalTerms {
-  double stiffness = 0.0;  ///< elastic d f_n / d delta (hooke k_n; Hertz S_n = 2 E* a)
-  double root = 0.0;       ///< a = sqrt(R* delta), the contact radius (Hertz laws; 0 for hooke)
-  double sqrt_k_m = 0.0;   ///< sqrt(stiffness m*), the damping scale (0 for hkk)
+/// One species pair's constants in the form the law uses (contact_law.hpp): the settings
+/// folded in, so that the law multiplies where it would otherwise branch. Both the scalar
+/// contact_force() and the batch kernel read these same numbers.
+struct LawConstants {
+  double two_e_star = 0.0;               ///< 2 E*: Hertz S_n = 2 E* a
+  double four_thirds_e_star = 0.0;       ///< (4/3) E*: Hertz f_n = (4/3) E* a delta
+  double eight_fifteenths_e_star = 0.0;  ///< (8/15) E*: Hertz energy
+  /// D = gamma_n / sqrt(k_n m*), from the restitution (restitution_damping.hpp; 0 for hkk).
+  double normal_damping = 0.0;
+  double hkk_one_and_half_a = 0.0;  ///< 1.5 A (hkk)
+  double kt_factor = 0.0;           ///< mindlin: k_t / a = 8 G*; linear: k_t / k_n = kt_over_kn
+  /// gamma_t = tangential_damping sqrt(k_t m*): the normal law's D; 0 without tangential
+  /// damping and for hkk.
+  double tangential_damping = 0.0;
+  /// sqrt(k_t / k_n) where it is a constant of the law (linear: sqrt(kt_over_kn); mindlin on
+  /// Hertz: sqrt(4 G* / E*)), so that sqrt(k_t m*) = sqrt(k_n m*) times it.
+  double sqrt_kt_over_kn = 0.0;
+  double mu_s = 0.0, mu_k = 0.0;
 };
 
-/// Normal force, and (when `terms` is given) the quantities the tangential law shares.
-/// Always inlined: it sits in the innermost pair loop, and as a call it cost more than the
-/// arithmetic (bench_granular BM_GranularCompute).
-[[gnu::always_inline]] inline double normal_force(const ContactSettings& s,
-                                                  const ContactPairConstants& c,
-                                                  const ContactState& k,
-                                                  NormalTerms* terms = nullptr) {
-  const double delta = k.overlap;
-  double f = 0.0, kn = 0.0, root = 0.0, sqrt_k_m = 0.0;
-  switch (s.normal) {
-    case NormalModel::hooke: {
-      kn = s.kn;
-      sqrt_k_m = std::sqrt(s.kn * k.m_star);
-      const double gamma = 2.0 * c.zeta * sqrt_k_m;
-      f = s.kn * delta - gamma * k.v_n;
-      break;
-    }
-    case NormalModel::hertz: {
-      root = std::sqrt(k.r_star * delta);
-      kn = 2.0 * c.e_star * root;  // S_n = d f / d delta of (4/3) E* sqrt(R) delta^1.5
-      sqrt_k_m = std::sqrt(kn * k.m_star);
-      const double gamma = -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt_k_m;
-      f = (4.0 / 3.0) * c.e_star * root * delta - gamma * k.v_n;
-      break;
-    }
-    case NormalModel::hkk: {
-      root = std::sqrt(k.r_star * delta);
-      kn = 2.0 * c.e_star * root;
-      // (4/3) E* sqrt(R*) (delta^1.5 + 1.5 A sqrt(delta) d delta/dt), d delta/dt = -v_n
-      f = (4.0 / 3.0) * c.e_star * root * (delta - 1.5 * c.hkk_a * k.v_n);
-      break;
-    }
-  }
-  if (s.limit_damping && f < 0.0) f = 0.0;
-  if (terms) *terms = {kn, root, sqrt_k_m};
-  return f;
-}
+/// The law constants of one material pair under settings `s` (the restitution's damping is
+/// the one that gives e with or without attraction, as s.limit_damping says).
+LawConstants law_constants(const ContactSettings& s, const ContactPairConstants& c);
 
-/// The full contact force. `xi` is the tangential history: on entry the value after the last
-/// step (any orientation), on exit the updated one. dt is the time step.
-[[gnu::always_inline]] inline ContactForce contact_force(const ContactSettings& s,
-                                                         const ContactPairConstants& c,
-                                                         const ContactState& k, const Vec3& n,
-                                                         Vec3& xi, double dt) {
-  ContactForce out;
-  NormalTerms nt;
-  out.f_n = normal_force(s, c, k, &nt);
-  const double kn = nt.stiffness;
-  if (s.tangential == TangentialModel::none) {
-    xi = {};
-    return out;
-  }
-  // Rotate the history into the current tangent plane, keeping its length (the contact
-  // turned; the spring did not stretch).
-  const double len2 = norm2(xi);
-  if (len2 > 0.0) {
-    Vec3 projected = xi - n * dot(xi, n);
-    const double p2 = norm2(projected);
-    xi = p2 > 0.0 ? projected * std::sqrt(len2 / p2) : Vec3{};
-  }
-  xi += k.v_t * dt;
-
-  // sqrt(k_t m*) = sqrt(k_n m*) sqrt(k_t / k_n): the ratio is a constant of the law (mindlin
-  // on Hertz: 8 G* a / (2 E* a) = 4 G*/E*), so the damping costs no square root of its own.
-  double kt = 0.0, gamma_t = 0.0;
-  if (s.tangential == TangentialModel::mindlin) {
-    const double a = s.normal == NormalModel::hooke ? std::sqrt(k.r_star * k.overlap) : nt.root;
-    kt = 8.0 * c.g_star * a;
-    if (s.tangential_damping && s.normal != NormalModel::hkk) {
-      const double sqrt_kt_m = s.normal == NormalModel::hooke
-                                   ? std::sqrt(kt * k.m_star)
-                                   : nt.sqrt_k_m * c.sqrt_mindlin_kt_over_hertz_kn;
-      gamma_t = s.normal == NormalModel::hooke ? 2.0 * c.zeta * sqrt_kt_m
-                                               : -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt_kt_m;
-    }
-  } else {  // linear
-    kt = s.kt_over_kn * kn;
-    if (s.tangential_damping && s.normal != NormalModel::hkk) {
-      const double sqrt_kt_m = nt.sqrt_k_m * std::sqrt(s.kt_over_kn);
-      gamma_t = s.normal == NormalModel::hooke ? 2.0 * c.zeta * sqrt_kt_m
-                                               : -2.0 * std::sqrt(5.0 / 6.0) * c.beta * sqrt_kt_m;
-    }
-  }
-  Vec3 ft = xi * (-kt) - k.v_t * gamma_t;
-  const double ft_norm = norm(ft);
-  const double fn_pos = std::max(out.f_n, 0.0);
-  if (ft_norm > c.mu_s * fn_pos) {
-    // Sliding: kinetic friction along the trial direction; truncate the spring to match.
-    out.sliding = true;
-    ft = ft_norm > 0.0 ? ft * (c.mu_k * fn_pos / ft_norm) : Vec3{};
-    xi = kt > 0.0 ? (ft + k.v_t * gamma_t) * (-1.0 / kt) : Vec3{};
-  }
-  out.f_t = ft;
-  return out;
-}
+/// The full contact force (the law of contact_law.hpp, one contact). `xi` is the tangential
+/// history: on entry the value after the last step (any orientation), on exit the updated
+/// one. dt is the time step.
+ContactForce contact_force(const ContactSettings& s, const LawConstants& law,
+                           const ContactState& k, const Vec3& n, Vec3& xi, double dt);
+/// The elastic energy of a contact after contact_force(): the normal spring plus the
+/// tangential one with that evaluation's k_t and (updated) xi.
+double elastic_energy(const ContactSettings& s, const LawConstants& law, const ContactState& k,
+                      double kt, const Vec3& xi);
+/// The same with the law constants made from `c` on the spot (tests, one-off contacts).
+ContactForce contact_force(const ContactSettings& s, const ContactPairConstants& c,
+                           const ContactState& k, const Vec3& n, Vec3& xi, double dt);
 
 /// One contact for the contact/force-network dump and the analyses. partner < 0 marks a
 /// wall: partner = -1 - wall index.
@@ -236,6 +177,8 @@ struct ContactRecord {
   double overlap = 0.0;
   double f_n = 0.0;
   Vec3 f_t;
+  Vec3 v_t;              ///< the tangential relative velocity the law used (of i against j)
+  bool sliding = false;  ///< the contact slid in that evaluation (|f_t| = mu_k f_n)
 };
 
 /// Rayleigh time of a sphere (shear-wave travel): pi r sqrt(rho / G) / (0.1631 nu + 0.8766).

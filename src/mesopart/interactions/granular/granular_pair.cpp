@@ -51,8 +51,7 @@ GranularPair::GranularPair(ContactSettings settings, std::vector<GranularMateria
   // The batch kernel's table, indexed si * ns + sj like the pair table.
   for (int a = 0; a < ns; ++a)
     for (int b = 0; b < ns; ++b) {
-      pair_constants_flat_.push_back(constants_(a, b));
-      batch_laws_.push_back(batch_law_constants(settings_, constants_(a, b)));
+      batch_laws_.push_back(law_constants(settings_, constants_(a, b)));
     }
   batch_isa_ = best_batch_isa();
 }
@@ -80,6 +79,8 @@ void GranularPair::compute(System& system, const NeighborList& list, const Force
   if (recorded_) {
     last_fn_.resize(list.n_pairs());
     last_ft_.resize(list.n_pairs());
+    last_vt_.resize(list.n_pairs());
+    last_slid_.resize(list.n_pairs());
   }
 
   // The contacts are evaluated in batches (contact_batch.hpp): the loop gathers the touching
@@ -190,6 +191,8 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   const std::uint32_t* const entry_of = half ? work_entry_.data() : nullptr;
   double* fn_out = last_fn_.data();
   Vec3* ft_out = last_ft_.data();
+  Vec3* vt_out = last_vt_.data();
+  unsigned char* slid_out = last_slid_.data();
   const auto& offsets = list.offsets();
   const std::uint32_t* nbr = list.flat().data();
   const bool advance = flags.advance_history;
@@ -200,7 +203,6 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
   ContactBatchParams params;
   params.settings = settings_;
   params.laws = batch_laws_.data();
-  params.pairs = pair_constants_flat_.data();
   params.uniform_law = ns == 1;
   params.dt = system.dt;
   params.energy = flags.energy;
@@ -322,6 +324,8 @@ void GranularPair::compute_impl(System& system, const NeighborList& list, const 
       const std::uint32_t e = entry_of ? entry_of[k] : k;  // the list entry
       fn_out[e] = b.fn[l];
       ft_out[e] = {b.ftx[l], b.fty[l], b.ftz[l]};
+      vt_out[e] = {b.vtx[l], b.vty[l], b.vtz[l]};
+      slid_out[e] = b.sliding[l] != 0.0;
     }
   };
 
@@ -447,6 +451,8 @@ std::vector<ContactRecord> GranularPair::contacts(const System& system,
       rec.partner = flip ? p.tag[i] : p.tag[j];
       rec.normal = flip ? -n : n;
       rec.f_t = flip ? -last_ft_[k] : last_ft_[k];
+      rec.v_t = flip ? -last_vt_[k] : last_vt_[k];
+      rec.sliding = last_slid_[k] != 0;
       out.push_back(rec);
     }
   std::stable_sort(out.begin(), out.end(), [](const ContactRecord& a, const ContactRecord& b) {

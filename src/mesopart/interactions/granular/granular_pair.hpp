@@ -120,8 +120,7 @@ class GranularPair final : public Interaction {
   std::vector<bool> frozen_;
   std::vector<unsigned char> frozen_flag_;  ///< frozen_ as bytes, for the loop
   PairTable<ContactPairConstants> constants_;
-  std::vector<BatchLawConstants> batch_laws_;              ///< per (si, sj), row-major
-  std::vector<ContactPairConstants> pair_constants_flat_;  ///< constants_ as batch_laws_
+  std::vector<LawConstants> batch_laws_;  ///< law_constants() per (si, sj), row-major
   BatchIsa batch_isa_ = BatchIsa::portable;
   Prefetch prefetch_ = Prefetch::automatic;
   mutable ContactHistory history_;
@@ -140,7 +139,9 @@ class GranularPair final : public Interaction {
   std::uint64_t work_builds_ = 0;          ///< list.builds() the working copy belongs to
   std::vector<double> last_fn_;
   std::vector<Vec3> last_ft_;
-  bool recorded_ = false;  ///< the last compute() kept last_fn_ / last_ft_
+  std::vector<Vec3> last_vt_;              ///< the v_t each recorded contact's law used
+  std::vector<unsigned char> last_slid_;   ///< whether it slid
+  bool recorded_ = false;  ///< the last compute() kept last_fn_, last_ft_, last_vt_, last_slid_
   std::uint64_t computed_builds_ = 0;
   bool computed_ = false;
 };

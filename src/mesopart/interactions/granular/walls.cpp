@@ -89,6 +89,8 @@ Walls::Walls(ContactSettings settings, std::vector<GranularMaterial> species_mat
   for (std::size_t s = 0; s < species_materials_.size(); ++s)
     for (std::size_t k = 0; k < nw; ++k)
       constants_[s * nw + k] = combine_materials(species_materials_[s], walls_[k].material);
+  laws_.reserve(constants_.size());
+  for (const ContactPairConstants& c : constants_) laws_.push_back(law_constants(settings_, c));
   for (std::size_t a = 0; a < nw; ++a)
     for (std::size_t b = a + 1; b < nw; ++b)
       if (dot(walls_[a].normal, walls_[b].normal) < kOpposingCosine) opposing_.emplace_back(a, b);
@@ -279,7 +281,8 @@ void Walls::compute(System& system, const NeighborList&, const ForceFlags& flags
         if (cursor < old.size() && old[cursor].local == i && old[cursor].wall == k)
           history = old[cursor].xi;
         if (!(delta > 0)) continue;  // open contact: its history is dropped
-        const ContactPairConstants& c = constants_[static_cast<std::size_t>(s) * nw + k];
+        const std::size_t pair = static_cast<std::size_t>(s) * nw + k;
+        const ContactPairConstants& c = constants_[pair];
         const Vec3 arm = normal * (-(r - 0.5 * delta));  // c - x_i
         const Vec3 v_rel = p.v[i] + cross(p.omega[i], arm) - velocity[k];
         ContactState state;
@@ -289,7 +292,7 @@ void Walls::compute(System& system, const NeighborList&, const ForceFlags& flags
         state.v_n = dot(v_rel, normal);
         state.v_t = v_rel - normal * state.v_n;
         Vec3 xi_step = history;
-        const ContactForce cf = contact_force(settings_, c, state, normal, xi_step, dt);
+        const ContactForce cf = contact_force(settings_, laws_[pair], state, normal, xi_step, dt);
         if (flags.advance_history) history = xi_step;
         const Vec3 force = normal * cf.f_n + cf.f_t;
         fi += force;
@@ -306,6 +309,8 @@ void Walls::compute(System& system, const NeighborList&, const ForceFlags& flags
         contact.overlap = delta;
         contact.f_n = cf.f_n;
         contact.f_t = cf.f_t;
+        contact.v_t = state.v_t;
+        contact.sliding = cf.sliding;
         out.push_back(contact);
       }
       p.f[i] += fi;
@@ -348,6 +353,8 @@ std::vector<ContactRecord> Walls::contacts(const System&) const {
     r.overlap = c->overlap;
     r.f_n = c->f_n;
     r.f_t = c->f_t;
+    r.v_t = c->v_t;
+    r.sliding = c->sliding;
     out.push_back(r);
   }
   return out;

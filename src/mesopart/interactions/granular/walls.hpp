@@ -105,6 +105,8 @@ class Walls final : public Interaction {
     double overlap = 0.0;
     double f_n = 0.0;
     Vec3 f_t;
+    Vec3 v_t;  ///< the tangential relative velocity the law used
+    bool sliding = false;
   };
   /// Contacts of the locals [b B, (b + 1) B) for B = kSumBlock, sorted by (local, wall).
   using Block = std::vector<Contact>;
@@ -126,6 +128,7 @@ class Walls final : public Interaction {
   std::vector<char> frozen_;
   std::vector<WallSpec> walls_;
   std::vector<ContactPairConstants> constants_;                ///< [species * n_walls + wall]
+  std::vector<LawConstants> laws_;                             ///< law_constants() of constants_
   std::vector<std::pair<std::size_t, std::size_t>> opposing_;  ///< parallel, opposing walls
 
   std::vector<Block> history_, scratch_;
