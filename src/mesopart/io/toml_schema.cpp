@@ -219,6 +219,10 @@ const std::string& TomlDocument::name() const {
   return state_->name;
 }
 
+const toml::table& TomlDocument::tree() const {
+  return state_->root;
+}
+
 TomlTable TomlDocument::root() const {
   return TomlTable(state_.get(), &state_->root, "");
 }

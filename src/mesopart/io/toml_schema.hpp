@@ -63,6 +63,9 @@ class TomlDocument {
 
   /// The file name as given (used in every where()).
   const std::string& name() const;
+  /// The parsed tree itself, for readers that walk every value (the checkpoint fingerprint);
+  /// reading through it marks nothing as read.
+  const toml::table& tree() const;
   TomlTable root() const;
   /// Throws for the first key (in file order) anywhere in the document that was never read.
   void finish() const;
