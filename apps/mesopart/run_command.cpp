@@ -48,6 +48,8 @@ int run_event_driven(const RunOptions& opt) {
     first_sample = *sim.resumed_sample();
     fmt::print(stderr, "mesopart: resumed from '{}' at t = {:.6g} (sample {})\n", opt.resume,
                sim.time(), first_sample);
+    for (const std::string& note : sim.resume_notes())
+      fmt::print(stderr, "mesopart: resume: {}\n", note);
     if (first_sample > samples)
       throw Error(fmt::format("the checkpoint is at sample {}, past the end of the run ({} "
                               "samples)",
@@ -126,9 +128,16 @@ Command add_run_command(CLI::App& app) {
     const std::uint64_t total =
         opt->steps >= 0 ? static_cast<std::uint64_t>(opt->steps) : config.steps;
     if (build.resume) {
-      sim.load_state(read_checkpoint(opt->resume));
+      try {
+        sim.load_state(read_checkpoint(opt->resume));
+      } catch (const Error& e) {
+        // Name the checkpoint file, not the generic "checkpoint", in the message.
+        throw Error(e.message(), e.where() == "checkpoint" ? opt->resume : e.where(), e.hint());
+      }
       fmt::print(stderr, "mesopart: resumed from '{}' at step {}\n", opt->resume,
                  sim.system().step);
+      for (const std::string& note : sim.resume_notes())
+        fmt::print(stderr, "mesopart: resume: {}\n", note);
       if (sim.system().step > total)
         throw Error(fmt::format("the checkpoint is at step {}, past the end of the run ({})",
                                 sim.system().step, total),

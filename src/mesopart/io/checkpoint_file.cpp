@@ -70,9 +70,17 @@ std::vector<unsigned char> decode_checkpoint(const std::vector<unsigned char>& f
   const auto version = get_le<std::uint32_t>(header);
   const auto payload_size = get_le<std::uint64_t>(header + 4);
   const auto stored_checksum = get_le<std::uint64_t>(header + 12);
+  if (version < kCheckpointVersion)
+    throw Error(fmt::format("checkpoint format version {} was written by an older mesopart; this "
+                            "build reads version {} only (checkpoints now record the input that "
+                            "wrote them, and a resume checks it)",
+                            version, kCheckpointVersion),
+                source,
+                "finish the run with the mesopart version that wrote the checkpoint, or start "
+                "it again from its input");
   if (version != kCheckpointVersion)
-    throw Error(fmt::format("unsupported checkpoint format version {}; this build reads version {} "
-                            "only",
+    throw Error(fmt::format("checkpoint format version {} was written by a newer mesopart; this "
+                            "build reads version {} only",
                             version, kCheckpointVersion),
                 source, "resume with the mesopart version that wrote the checkpoint");
 

@@ -12,7 +12,9 @@
 namespace mesopart {
 
 /// Bumped whenever the payload layout changes; readers refuse other versions.
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+/// 1: the first layout (restored the species table over the input's and recorded nothing
+/// of the input). 2: the payload starts with the input's fingerprint (checkpoint_fingerprint).
+inline constexpr std::uint32_t kCheckpointVersion = 2;
 /// The first 16 bytes of every checkpoint file.
 inline constexpr std::array<unsigned char, 16> kCheckpointMagic = {
     'M', 'E', 'S', 'O', 'P', 'A', 'R', 'T', '-', 'C', 'K', 'P', 'T', 0, 0, 0};

@@ -11,7 +11,8 @@ namespace mesopart {
 namespace {
 
 // A section marker guards against reading a payload whose sections are out of order.
-constexpr std::uint32_t kSystemSectionMarker = 0x53595332;  // "SYS2": with rigid bodies
+// "SYS3": state only (SYS2 also held the species, restored over the input's: issue 13).
+constexpr std::uint32_t kSystemSectionMarker = 0x53595333;
 
 /// Writes the first n entries of `values` in ByteWriter::put_vector's layout (count, raw bytes),
 /// so ByteReader::get_vector reads them back; copying the local part first is avoided.
@@ -39,13 +40,6 @@ void save_system(ByteWriter& out, const System& system) {
   out.put(system.box.lo());
   out.put(system.box.hi());
   for (int d = 0; d < 3; ++d) out.put<std::uint8_t>(system.box.periodic(d) ? 1 : 0);
-
-  out.put<std::uint64_t>(static_cast<std::uint64_t>(system.species.size()));
-  for (const Species& s : system.species.all()) {
-    out.put_string(s.name);
-    out.put(s.mass);
-    out.put(s.radius);
-  }
 
   out.put(system.seed);
   out.put(system.step);
@@ -85,7 +79,7 @@ void save_system(ByteWriter& out, const System& system) {
   out.put_vector(b.member_offset);
 }
 
-void load_system(ByteReader& in, System& system) {
+double load_system(ByteReader& in, System& system) {
   if (in.get<std::uint32_t>() != kSystemSectionMarker)
     throw Error("checkpoint payload does not start with a System section", "checkpoint",
                 "the file is corrupt or was written by another version");
@@ -94,16 +88,6 @@ void load_system(ByteReader& in, System& system) {
   std::array<bool, 3> periodic{};
   for (int d = 0; d < 3; ++d) periodic[static_cast<std::size_t>(d)] = in.get<std::uint8_t>() != 0;
   Box box(lo, hi, periodic);
-
-  SpeciesTable species;
-  const auto n_species = in.get<std::uint64_t>();
-  for (std::uint64_t k = 0; k < n_species; ++k) {
-    Species s;
-    s.name = in.get_string();
-    s.mass = in.get<double>();
-    s.radius = in.get<double>();
-    species.add(s);
-  }
 
   const auto seed = in.get<std::uint64_t>();
   const auto step = in.get<std::uint64_t>();
@@ -154,11 +138,11 @@ void load_system(ByteReader& in, System& system) {
     throw Error("checkpoint holds inconsistent rigid-body tables", "checkpoint",
                 "the file is corrupt or was written by another version");
   for (std::size_t i = 0; i < n; ++i)
-    if (species_index[i] < 0 || species_index[i] >= species.size())
-      throw Error(fmt::format("particle with tag {} has species index {}, but the checkpoint "
+    if (species_index[i] < 0 || species_index[i] >= system.species.size())
+      throw Error(fmt::format("particle with tag {} has species index {}, but the input "
                               "defines {} species",
-                              tag[i], species_index[i], species.size()),
-                  "checkpoint", "the file is corrupt");
+                              tag[i], species_index[i], system.species.size()),
+                  "checkpoint", "resume with the input that wrote the checkpoint");
 
   // Rebuild through ParticleData::add so its local count is right, then restore the arrays
   // that add() initialises to zero.
@@ -173,14 +157,13 @@ void load_system(ByteReader& in, System& system) {
 
   // Assign only after everything was read, so a failed load leaves `system` untouched.
   system.box = box;
-  system.species = std::move(species);
   system.seed = seed;
   system.step = step;
   system.time = time;
-  system.dt = dt;
   system.constrained_dof = constrained_dof;
   system.particles = std::move(particles);
   system.bodies = std::move(bodies);  // member_index is derived: refreshed on first use
+  return dt;
 }
 
 }  // namespace mesopart

@@ -1058,6 +1058,17 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
     sim.add_observer(
         std::make_unique<CheckpointWriter>(config.checkpoint.path, config.checkpoint.every));
 
+  // What the checkpoints of this input record of it: the system as built plus every input
+  // value. Run control may change on a resume: the run length, the thread count and [output]
+  // (which files, how often). dt may too, but it is left out here: the System section records
+  // the dt actually used, and load_state reports a change from there.
+  InputFingerprint fingerprint;
+  add_system_structure(fingerprint, sim.system());
+  add_toml_values(fingerprint, doc, {"run.steps", "run.threads", "output"});
+  std::erase_if(fingerprint.entries,
+                [](const FingerprintEntry& e) { return e.key == "integrator.dt"; });
+  sim.set_fingerprint(std::move(fingerprint));
+
   doc.finish();
   return config;
 }

@@ -210,6 +210,13 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     traj.finish();
   }
   read_checkpoint_table(t, dir, s);
+  // What its checkpoints record of this input (checkpoint_fingerprint.hpp). A resume may run
+  // longer and change where checkpoints go; everything else is structure, since the outputs
+  // are cut back to their size at the checkpoint and continued.
+  InputFingerprint fingerprint;
+  fingerprint.add("particles", fmt::format("{}", config.simulation->size()));
+  add_toml_values(fingerprint, doc, {"event_driven.time", "event_driven.checkpoint", "output"});
+  config.simulation->set_fingerprint(std::move(fingerprint));
   t.finish();
   doc.finish();
   return config;

@@ -137,7 +137,8 @@ std::string event_driven_thermo_header() {
 
 namespace {
 
-constexpr std::uint32_t kLayoutVersion = 1;
+/// 2: the input's fingerprint follows the layout version.
+constexpr std::uint32_t kLayoutVersion = 2;
 constexpr const char* kResumeHint = "resume with the input file that wrote the checkpoint";
 
 /// The size of an output file written so far (flushed first).
@@ -203,6 +204,9 @@ void EventDrivenSimulation::load_state(const std::vector<unsigned char>& payload
       throw Error(fmt::format("the checkpoint has event-driven layout {}, this version reads {}",
                               version, kLayoutVersion),
                   "checkpoint", "resume with the mesopart version that wrote it");
+    // Structure first: a checkpoint of another input changes nothing.
+    std::vector<std::string> notes =
+        check_fingerprint(InputFingerprint::load(r), fingerprint_, "checkpoint");
     const std::string saved_shape = r.get_string();
     if (saved_shape != shape)
       throw Error(fmt::format("the checkpoint holds hard {}s, the input describes hard {}s",
@@ -241,6 +245,7 @@ void EventDrivenSimulation::load_state(const std::vector<unsigned char>& payload
     else
       spheres_ = std::move(spheres);
     resume_ = std::move(p);
+    resume_notes_ = std::move(notes);
   } catch (const Error& e) {
     throw Error(e.message(), source, e.hint());
   }
@@ -350,6 +355,7 @@ EventDrivenSample EventDrivenSimulation::run(
     ByteWriter w;
     w.put(kEventDrivenStateMagic);
     w.put(kLayoutVersion);
+    fingerprint_.save(w);
     w.put_string(has_cubes() ? "cube" : "sphere");
     if (cubes_)
       cubes_->save_state(w);

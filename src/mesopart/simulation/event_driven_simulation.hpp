@@ -14,6 +14,7 @@
 #include "mesopart/analysis/rdf.hpp"
 #include "mesopart/events/hard_polyhedron_md.hpp"
 #include "mesopart/events/hard_sphere_md.hpp"
+#include "mesopart/io/checkpoint_fingerprint.hpp"
 #include "mesopart/particles/system.hpp"
 
 namespace mesopart {
@@ -106,6 +107,12 @@ class EventDrivenSimulation {
   /// checkpoint and appended to. Throws Error, located at `source`, for a step-based
   /// checkpoint, the other shape, or a different count, box, shape size or mass.
   void load_state(const std::vector<unsigned char>& payload, const std::string& source);
+  /// What identifies the input (the TOML reader sets it): checkpoints record it, and
+  /// load_state refuses one whose structure differs (checkpoint_fingerprint.hpp).
+  void set_fingerprint(InputFingerprint fingerprint) { fingerprint_ = std::move(fingerprint); }
+  /// Run-control values the last load_state took from the input although the checkpoint had
+  /// others (e.g. a longer event_driven.time).
+  const std::vector<std::string>& resume_notes() const { return resume_notes_; }
   /// The sample of the loaded checkpoint that the next run() continues after (none: run()
   /// starts from the beginning).
   std::optional<std::uint64_t> resumed_sample() const;
@@ -138,6 +145,8 @@ class EventDrivenSimulation {
   std::optional<DiffusionFit> diffusion_;
   std::optional<ResumePoint> resume_;
   std::vector<std::string> checkpoints_;
+  InputFingerprint fingerprint_;
+  std::vector<std::string> resume_notes_;
 };
 
 /// The header of the event-driven thermo CSV.

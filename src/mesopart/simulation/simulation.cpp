@@ -321,9 +321,28 @@ ThermoSample Simulation::thermo() const {
   return s;
 }
 
+namespace {
+
+/// An observer's saved state: empty for a stateless writer (thermo, trajectory), which may
+/// come and go on a resume; the others (analyses, the substrate writer) must match.
+std::vector<unsigned char> observer_state(const Observer& o) {
+  ByteWriter w;
+  o.save_state(w);
+  return std::move(w.bytes());
+}
+
+std::string names_of(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "'" : ", '") + n + "'";
+  return s.empty() ? "none" : s;
+}
+
+}  // namespace
+
 std::vector<unsigned char> Simulation::save_state() const {
   ByteWriter w;
   w.put(kSimulationStateMagic);
+  fingerprint_.save(w);
   // Ghosts are not part of the state: save a ghost-free copy of the system.
   System copy = system_;
   copy.particles.clear_ghosts();
@@ -339,12 +358,13 @@ std::vector<unsigned char> Simulation::save_state() const {
   w.put<std::uint64_t>(observers_.size());
   for (const auto& o : observers_) {
     w.put_string(o->name());
-    o->save_state(w);
+    w.put_vector(observer_state(*o));
   }
   return std::move(w.bytes());
 }
 
 void Simulation::load_state(const std::vector<unsigned char>& bytes) {
+  constexpr const char* kSameInput = "resume with the same input file that wrote the checkpoint";
   ByteReader r(bytes);
   const auto magic = r.get<std::uint32_t>();
   if (magic == kEventDrivenStateMagic)
@@ -354,36 +374,65 @@ void Simulation::load_state(const std::vector<unsigned char>& bytes) {
         "checkpoint", "resume it with the [event_driven] input that wrote it");
   if (magic != kSimulationStateMagic)
     throw Error("checkpoint holds an unknown simulation-state layout", "checkpoint");
-  load_system(r, system_);
+  // Structure first: nothing is changed when the checkpoint belongs to another input.
+  std::vector<std::string> notes =
+      check_fingerprint(InputFingerprint::load(r), fingerprint_, "checkpoint");
+  // dt is run control: the input's stays, and the run says so when it differs.
+  const double saved_dt = load_system(r, system_);
+  if (saved_dt != system_.dt)
+    notes.push_back(
+        fmt::format("dt = {} from the input (checkpoint had {})", system_.dt, saved_dt));
   const std::string integrator = r.get_string();
   if (!integrator_ || integrator != integrator_->name())
     throw Error(fmt::format("checkpoint was written with integrator '{}' but the input sets "
                             "'{}'",
                             integrator, integrator_ ? integrator_->name() : "none"),
-                "checkpoint", "resume with the same input file that wrote the checkpoint");
+                "checkpoint", kSameInput);
   integrator_->load_state(r);
   const auto n_inter = r.get<std::uint64_t>();
   if (n_inter != interactions_.size())
-    throw Error("checkpoint and input define different interactions", "checkpoint",
-                "resume with the same input file that wrote the checkpoint");
+    throw Error("checkpoint and input define different interactions", "checkpoint", kSameInput);
   for (const auto& inter : interactions_) {
     if (r.get_string() != inter->name())
       throw Error("checkpoint and input define different interactions", "checkpoint",
-                  "resume with the same input file that wrote the checkpoint");
+                  kSameInput);
     inter->load_state(r);
   }
   list_.load_state(r);
+  // Observers with state are matched in order; stateless writers are the input's to choose.
+  std::vector<std::string> saved_names;
+  std::vector<std::vector<unsigned char>> saved_states;
   const auto n_obs = r.get<std::uint64_t>();
-  if (n_obs != observers_.size())
-    throw Error("checkpoint and input define different outputs/analyses", "checkpoint",
-                "resume with the same input file that wrote the checkpoint");
-  for (const auto& o : observers_) {
-    if (r.get_string() != o->name())
-      throw Error("checkpoint and input define different outputs/analyses", "checkpoint",
-                  "resume with the same input file that wrote the checkpoint");
-    o->load_state(r);
+  for (std::uint64_t k = 0; k < n_obs; ++k) {
+    std::string name = r.get_string();
+    std::vector<unsigned char> state = r.get_vector<unsigned char>();
+    if (state.empty()) continue;
+    saved_names.push_back(std::move(name));
+    saved_states.push_back(std::move(state));
   }
   if (!r.at_end()) throw Error("checkpoint has trailing data", "checkpoint");
+  std::vector<Observer*> stateful;
+  std::vector<std::string> input_names;
+  for (const auto& o : observers_)
+    if (!observer_state(*o).empty()) {
+      stateful.push_back(o.get());
+      input_names.push_back(o->name());
+    }
+  if (input_names != saved_names)
+    throw Error(fmt::format("the checkpoint holds the state of the outputs/analyses {}, the "
+                            "input makes {}",
+                            names_of(saved_names), names_of(input_names)),
+                "checkpoint",
+                "keep the [analysis] tables (and [output.substrates]) of the input that wrote "
+                "the checkpoint");
+  for (std::size_t k = 0; k < stateful.size(); ++k) {
+    ByteReader in(saved_states[k]);
+    stateful[k]->load_state(in);
+    if (!in.at_end())
+      throw Error(fmt::format("the checkpoint's state of '{}' has trailing data", saved_names[k]),
+                  "checkpoint", kSameInput);
+  }
+  resume_notes_ = std::move(notes);
   resumed_ = true;
   ready_ = false;
 }

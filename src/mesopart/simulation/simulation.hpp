@@ -10,6 +10,7 @@
 
 #include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/integrators/integrator.hpp"
+#include "mesopart/io/checkpoint_fingerprint.hpp"
 #include "mesopart/interactions/interaction.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
 #include "mesopart/particles/system.hpp"
@@ -93,10 +94,23 @@ class Simulation {
   const ForceFlags& last_flags() const { return tally_flags_; }
   double particle_steps_per_second() const { return rate_; }
 
-  /// Full state for a checkpoint (system, integrator, interactions, list, observers).
+  /// What identifies the input this Simulation was built from (the TOML reader sets it);
+  /// save_state records it and load_state refuses a checkpoint whose fingerprint differs in
+  /// structure (see checkpoint_fingerprint.hpp). Empty by default: nothing is compared.
+  void set_fingerprint(InputFingerprint fingerprint) { fingerprint_ = std::move(fingerprint); }
+  const InputFingerprint& fingerprint() const { return fingerprint_; }
+
+  /// Full state for a checkpoint: the fingerprint, then the state only (system clock,
+  /// particles, bodies, box; integrator, interaction, list and observer state). Structure
+  /// (species, parameters) is not restored from it: the input rebuilds it.
   std::vector<unsigned char> save_state() const;
-  /// Restores a state written by save_state into this (identically configured) Simulation.
+  /// Restores a state written by save_state into this Simulation, which must have been built
+  /// from the same structure: throws Error naming each structural difference otherwise. dt
+  /// and stateless outputs are the input's; resume_notes() says which values differ.
   void load_state(const std::vector<unsigned char>& bytes);
+  /// Run-control values the last load_state took from the input although the checkpoint had
+  /// others ("integrator.dt = 0.01 from the input (checkpoint had 0.04)").
+  const std::vector<std::string>& resume_notes() const { return resume_notes_; }
 
  private:
   void check_setup() const;
@@ -115,6 +129,8 @@ class Simulation {
   double max_kick_fraction_ = 0.5;
   bool ready_ = false;
   std::vector<std::string> setup_notes_;
+  InputFingerprint fingerprint_;
+  std::vector<std::string> resume_notes_;
   bool resumed_ = false;  ///< load_state ran: rebuild the list from its saved reference
   bool half_list_ = false;
   ForceTally tally_;

@@ -71,7 +71,7 @@ TEST(Checkpoint, RoundTripKeepsPayloadAndHeaderLayout) {
   const auto bytes = read_bytes(path);
   ASSERT_EQ(bytes.size(), kCheckpointHeaderSize + payload.size());
   EXPECT_EQ(std::string(bytes.begin(), bytes.begin() + 13), "MESOPART-CKPT");
-  EXPECT_EQ(bytes[16], 1u);  // version 1, little-endian
+  EXPECT_EQ(bytes[16], 2u);  // version 2, little-endian
   EXPECT_EQ(bytes[17] | bytes[18] | bytes[19], 0u);
   EXPECT_EQ(bytes[20] + 256 * bytes[21], 1000);  // payload size, little-endian
 
@@ -102,7 +102,20 @@ TEST(Checkpoint, UnsupportedVersionSaysWhichIsSupported) {
   bytes[16] = 7;
   write_bytes(path, bytes);
   const Error e = expect_error([&] { read_checkpoint(path); }, path, "version 7");
-  EXPECT_NE(e.message().find("reads version 1"), std::string::npos) << e.message();
+  EXPECT_NE(e.message().find("newer mesopart"), std::string::npos) << e.message();
+  EXPECT_NE(e.message().find("reads version 2"), std::string::npos) << e.message();
+}
+
+TEST(Checkpoint, OldVersionSaysItIsOlderAndHowToGoOn) {
+  ScratchDir dir;
+  const std::string path = dir.file("old.ckpt");
+  write_checkpoint(path, sample_payload());
+  auto bytes = read_bytes(path);
+  bytes[16] = 1;  // the layout before checkpoints held the input's fingerprint
+  write_bytes(path, bytes);
+  const Error e = expect_error([&] { read_checkpoint(path); }, path, "version 1");
+  EXPECT_NE(e.message().find("older mesopart"), std::string::npos) << e.message();
+  EXPECT_NE(e.hint().find("start it again"), std::string::npos) << e.hint();
 }
 
 TEST(Checkpoint, TruncatedPayloadOrHeader) {

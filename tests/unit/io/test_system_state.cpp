@@ -64,7 +64,6 @@ void expect_same_state(const System& a, const System& b) {
   EXPECT_EQ(a.seed, b.seed);
   EXPECT_EQ(a.step, b.step);
   EXPECT_TRUE(same_bits(a.time, b.time));
-  EXPECT_TRUE(same_bits(a.dt, b.dt));
   EXPECT_EQ(a.constrained_dof, b.constrained_dof);
   const ParticleData& p = a.particles;
   const ParticleData& q = b.particles;
@@ -93,12 +92,15 @@ TEST(SystemState, RoundTripIsBitExactAndDropsGhosts) {
   save_system(out, original);
 
   System loaded;  // holds other content that load must replace, ghosts included
-  loaded.species.add({"other", 1, 1});
+  loaded.species = original.species;  // structure: the input rebuilds it
+  loaded.dt = 0.25;                   // run control: the input's stays
   loaded.particles.add({0.5, 0.5, 0.5}, {}, 1, 0.1, 0, 0);
   loaded.particles.add_ghost(0, {1, 1, 1}, loaded.box);
   ByteReader in(out.bytes());
-  load_system(in, loaded);
+  const double saved_dt = load_system(in, loaded);
   EXPECT_TRUE(in.at_end());
+  EXPECT_TRUE(same_bits(saved_dt, original.dt));
+  EXPECT_EQ(loaded.dt, 0.25);
   EXPECT_EQ(loaded.particles.n_ghost(), 0u);
   EXPECT_TRUE(loaded.particles.ghost_source.empty());
   EXPECT_EQ(loaded.particles.n_local(), 50u);
@@ -122,8 +124,45 @@ TEST(SystemState, RoundTripThroughCheckpointFile) {
   fs::remove(path);
   ByteReader in(payload);
   System loaded;
+  loaded.species = original.species;
   load_system(in, loaded);
   expect_same_state(original, loaded);
+}
+
+// Issue 13: the species table is structure. Loading used to replace it with the checkpoint's
+// names, masses and radii only, so a frozen substrate (and a lid's prescribed motion) was lost
+// on resume.
+TEST(SystemState, KeepsTheInputsSpeciesAndRefusesAnIndexItDoesNotHave) {
+  const System original = sample_system();
+  ByteWriter out;
+  save_system(out, original);
+  System loaded;
+  loaded.species = original.species;
+  loaded.species[1].frozen = true;
+  loaded.species[1].move_velocity = {0, 0, -0.5};
+  loaded.species[1].move_start = 0.02;
+  ByteReader in(out.bytes());
+  load_system(in, loaded);
+  EXPECT_TRUE(loaded.species[1].frozen);
+  EXPECT_EQ(loaded.species[1].move_velocity, (Vec3{0, 0, -0.5}));
+  EXPECT_EQ(loaded.species[1].move_start, 0.02);
+  EXPECT_EQ(loaded.particles.n_local(), 50u);
+
+  // An input with one species cannot hold the checkpoint's particles of species 1.
+  System one_species;
+  one_species.species.add({"grain", 2.5, 0.55});
+  one_species.step = 5;
+  ByteReader again(out.bytes());
+  try {
+    load_system(again, one_species);
+    FAIL() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_NE(e.message().find("has species index 1, but the input defines 1 species"),
+              std::string::npos)
+        << e.message();
+  }
+  EXPECT_EQ(one_species.step, 5u);
+  EXPECT_EQ(one_species.particles.n_local(), 0u);
 }
 
 TEST(SystemState, TruncatedPayloadThrowsAndLeavesSystemUntouched) {
