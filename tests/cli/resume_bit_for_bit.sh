@@ -56,3 +56,18 @@ done
 cut -d, -f1-11 "$work/straight/thermo.csv" > "$work/a"; cut -d, -f1-11 "$work/split/thermo.csv" > "$work/b"
 cmp "$work/a" "$work/b" || { echo "FAIL: thermo differs after resume"; diff "$work/a" "$work/b" | head; exit 1; }
 echo "resume is bit-for-bit: traj.xyz, state.ckpt, rdf.csv, msd.csv, thermo.csv identical"
+
+# A checkpoint of another input is refused, naming what differs; run control (dt, steps) may
+# change and the run says which value it took.
+sed 's/^count = 2916/count = 2048/' "$work/in.toml" > "$work/other.toml"
+if out="$("$bin" run "$work/other.toml" --output-dir "$work/other" --resume "$work/split/state_200.ckpt" -q 2>&1)"; then
+  echo "FAIL: a checkpoint of 2916 particles ran under an input of 2048"; exit 1
+fi
+grep -q "particles: 2916 in the checkpoint, 2048 in the input" <<<"$out" || { echo "FAIL: $out"; exit 1; }
+sed -e 's/^dt = 0.002/dt = 0.001/' -e 's/^steps = 400/steps = 210/' "$work/in.toml" > "$work/dt.toml"
+"$bin" run "$work/dt.toml" --output-dir "$work/dt" --resume "$work/split/state_200.ckpt" -q 2> "$work/dt.log"
+grep -q "resume: dt = 0.001 from the input (checkpoint had 0.002)" "$work/dt.log" \
+  || { echo "FAIL: no dt line"; cat "$work/dt.log"; exit 1; }
+grep -q "resume: run.steps = 210 from the input (checkpoint had 400)" "$work/dt.log" \
+  || { echo "FAIL: no steps line"; cat "$work/dt.log"; exit 1; }
+echo "another input's checkpoint is refused; dt and steps may change on resume"
