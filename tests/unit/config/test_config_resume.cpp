@@ -276,3 +276,27 @@ file = "state.ckpt"
     EXPECT_EQ(*c.simulation->resumed_sample(), 4u);
   }
 }
+
+TEST(ConfigResume, AWriterWithStateMustStayAndStatelessOnesMayComeAndGo) {
+  const std::string dir = scratch_dir();
+  const std::vector<unsigned char> state = checkpoint_after(kGranular, 10, dir);
+  {
+    // The substrate writer keeps the reference gap of its strain column: it holds state.
+    RunConfig b = build_in(kGranular + "[output.substrates]\nevery = 5\n", dir + "/b", true);
+    const Error e = caught([&] { b.simulation->load_state(state); });
+    EXPECT_EQ(e.message(),
+              "the checkpoint holds the state of the outputs/analyses none, the input makes "
+              "'substrates'");
+  }
+  {
+    // Thermo dropped, contacts added: both stateless.
+    const std::string text =
+        replace_first(kGranular, "[output.thermo]\nevery = 5\n", "[output.contacts]\nevery = 5\n");
+    RunConfig c = build_in(text, dir + "/c", true);
+    ASSERT_NO_THROW(c.simulation->load_state(state));
+    EXPECT_EQ(c.simulation->resume_notes(),
+              (std::vector<std::string>{
+                  "output.thermo.every not in the input (checkpoint had 5)",
+                  "output.contacts.every = 5 from the input (checkpoint had none)"}));
+  }
+}
