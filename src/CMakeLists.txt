@@ -13,3 +13,9 @@ endif()
 target_compile_definitions(mesopart PUBLIC MESOPART_VERSION="${PROJECT_VERSION}")
 mesopart_warnings(mesopart)
 mesopart_sanitizers(mesopart)
+# Clang (the sanitizer and fuzz build) ignores "#pragma GCC target": the AVX2 kernel gets the
+# flag for its whole file instead. Only that build uses clang, on machines that have AVX2.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+  set_source_files_properties(mesopart/interactions/granular/contact_batch_avx2.cpp
+    PROPERTIES COMPILE_OPTIONS "-mavx2;-Wno-unknown-pragmas")
+endif()

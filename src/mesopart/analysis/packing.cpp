@@ -312,7 +312,11 @@ double sphere_box_volume(const Vec3& centre, double radius, const Vec3& lo, cons
 }
 
 double packing_fraction(const ParticleData& p, const Box& box, const PackingOptions& opt) {
-  const auto [lo, hi] = region_of(box, opt);
+  // Plain references, not a structured binding: the lambdas below capture them, which clang
+  // 14 (the sanitizer and fuzz build) does not allow for bindings.
+  const std::pair<Vec3, Vec3> region = region_of(box, opt);
+  const Vec3& lo = region.first;
+  const Vec3& hi = region.second;
   const std::vector<char> counted = counted_particles(p, opt);
   const double solid = block_sum<double>(p.n_local(), [&](std::size_t i) {
     if (!counted[i]) return 0.0;
@@ -331,7 +335,11 @@ std::vector<double> packing_profile(const ParticleData& p, const Box& box, int a
     throw Error(fmt::format("profile axis {} is not 0, 1 or 2", axis), "packing profile");
   if (n_bins <= 0)
     throw Error(fmt::format("profile bins = {} must be positive", n_bins), "packing profile");
-  const auto [lo, hi] = region_of(box, opt);
+  // Plain references, not a structured binding: the lambdas below capture them, which clang
+  // 14 (the sanitizer and fuzz build) does not allow for bindings.
+  const std::pair<Vec3, Vec3> region = region_of(box, opt);
+  const Vec3& lo = region.first;
+  const Vec3& hi = region.second;
   const std::vector<char> counted = counted_particles(p, opt);
   const double width = (hi[axis] - lo[axis]) / n_bins;
   auto bin_bounds = [&](int b) {

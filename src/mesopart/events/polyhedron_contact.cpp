@@ -592,7 +592,11 @@ ContactGeometry contact_geometry(const ConvexPolyhedron& a, const BodyPose& pose
                                  double feature_tolerance) {
   const PlacedBody placed_a(a, pose_a), placed_b(b, pose_b);
   const Vec3 n = axis_test(placed_a, placed_b).axis;
-  const auto [u, w] = plane_basis(n);
+  // Plain references, not a structured binding: the lambda below captures them, which clang
+  // 14 (the sanitizer and fuzz build) does not allow for bindings.
+  const std::array<Vec3, 2> basis = plane_basis(n);
+  const Vec3& u = basis[0];
+  const Vec3& w = basis[1];
   const double top_a = placed_a.interval(n)[1], bottom_b = placed_b.interval(n)[0];
   // Each body's vertices within feature_tolerance of its support plane, projected on the plane.
   auto feature = [&](const PlacedBody& body, double plane, double sign) {
