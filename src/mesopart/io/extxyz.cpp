@@ -5,6 +5,7 @@
 #include <cctype>
 #include <cerrno>
 #include <charconv>
+#include <cmath>
 #include <cstring>
 #include <iterator>
 #include <limits>
@@ -488,7 +489,12 @@ bool ExtxyzReader::next(Frame& frame) {
     const Column& species = *column_of(Role::species);
     if (species.type == 'I') integer(species, 0);
     frame.species.emplace_back(fields[species.first]);
-    frame.x.push_back(vec3(*column_of(Role::pos)));
+    // nan or inf would reach Box::wrap, whose image count of them is undefined.
+    const Column& pos = *column_of(Role::pos);
+    frame.x.push_back(vec3(pos));
+    for (int k = 0; k < 3; ++k)
+      if (!std::isfinite(frame.x.back()[k]))
+        throw bad_field(pos, pos.first + static_cast<std::size_t>(k), "a finite coordinate");
     if (frame.has_id) frame.id.push_back(integer(*column_of(Role::id), 0));
     if (frame.has_velocity) frame.v.push_back(vec3(*column_of(Role::velo)));
     if (frame.has_radius) frame.radius.push_back(real(*column_of(Role::radius), 0));
@@ -560,6 +566,18 @@ System system_from_frame(const Frame& frame, SpeciesTable& species) {
     const Vec3 v = frame.has_velocity ? frame.v[i] : Vec3{};
     Vec3 x = frame.x[i];
     Image image = frame.has_image ? frame.image[i] : Image{0, 0, 0};
+    // Wrapping adds the box lengths crossed to the image; more than a 32-bit counter holds
+    // (or a position that is not finite) is refused rather than overflowed.
+    for (int d = 0; d < 3; ++d) {
+      if (!system.box.periodic(d)) continue;
+      const double crossed =
+          std::floor((x[d] - system.box.lo()[d]) / system.box.length(d)) + image[d];
+      if (!(std::abs(crossed) <= std::numeric_limits<std::int32_t>::max()))
+        throw Error(fmt::format("particle {} of the frame is at {} = {}, {:.6g} box lengths from "
+                                "the box: more than its 32-bit image counter holds",
+                                i, "xyz"[d], x[d], crossed),
+                    "extxyz frame", "check the positions and the Lattice");
+    }
     system.box.wrap(x, image);
     const std::size_t index = system.particles.add(x, v, mass, radius, k, tag);
     system.particles.image[index] = image;
