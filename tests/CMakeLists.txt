@@ -14,6 +14,7 @@ foreach(layer_dir ${MESOPART_UNIT_LAYERS})
       target_compile_definitions(unit_${layer} PRIVATE
         MESOPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MESOPART_BINARY_DIR="${PROJECT_BINARY_DIR}")
       mesopart_warnings(unit_${layer})
+      mesopart_sanitizers(unit_${layer})
       gtest_discover_tests(unit_${layer} PROPERTIES LABELS unit DISCOVERY_TIMEOUT 60)
     endif()
   endif()
@@ -26,6 +27,7 @@ if(MESOPART_VALIDATION_SOURCES)
   target_compile_definitions(validation_tests PRIVATE
     MESOPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MESOPART_BINARY_DIR="${PROJECT_BINARY_DIR}")
   mesopart_warnings(validation_tests)
+  mesopart_sanitizers(validation_tests)
   gtest_discover_tests(validation_tests PROPERTIES LABELS validation DISCOVERY_TIMEOUT 60)
 endif()
 
@@ -36,6 +38,7 @@ if(MESOPART_REGRESSION_SOURCES)
   target_compile_definitions(regression_tests PRIVATE
     MESOPART_SOURCE_DIR="${PROJECT_SOURCE_DIR}" MESOPART_BINARY_DIR="${PROJECT_BINARY_DIR}")
   mesopart_warnings(regression_tests)
+  mesopart_sanitizers(regression_tests)
   gtest_discover_tests(regression_tests PROPERTIES LABELS regression DISCOVERY_TIMEOUT 60)
 endif()
 

@@ -1,0 +1,68 @@
+// Every input that once crashed, hung or tripped a sanitizer in a fuzz target
+// (tests/fuzz/regressions/<target>/) is replayed through the target's own code path
+// (tests/fuzz/fuzz_inputs.hpp): it must end in a mesopart::Error or succeed, nothing else. Under
+// scripts/test --sanitize the sanitizers watch the replay too. The tests beside it check that
+// the error each one gets is the clear one.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <vector>
+
+#include "../../fuzz/fuzz_inputs.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+const fs::path kFuzzDir = fs::path(MESOPART_SOURCE_DIR) / "tests" / "fuzz";
+
+std::vector<unsigned char> read_bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
+std::vector<fs::path> regressions(const char* target) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(kFuzzDir / "regressions" / target))
+    if (entry.is_regular_file()) files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+TEST(FuzzRegressions, ConfigInputsEndCleanly) {
+  const auto files = regressions("config");
+  ASSERT_FALSE(files.empty());
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.string());
+    const auto bytes = read_bytes(file);
+    EXPECT_NO_THROW(mesopart::fuzz::config_input(
+        std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size())));
+  }
+}
+
+TEST(FuzzRegressions, ExtxyzInputsEndCleanly) {
+  const auto files = regressions("extxyz");
+  ASSERT_FALSE(files.empty());
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.string());
+    const auto bytes = read_bytes(file);
+    EXPECT_NO_THROW(mesopart::fuzz::extxyz_input(bytes.data(), bytes.size()));
+  }
+}
+
+TEST(FuzzRegressions, CheckpointInputsEndCleanly) {
+  const auto files = regressions("checkpoint");
+  ASSERT_FALSE(files.empty());
+  for (const fs::path& file : files) {
+    SCOPED_TRACE(file.string());
+    const auto bytes = read_bytes(file);
+    EXPECT_NO_THROW(
+        mesopart::fuzz::checkpoint_input(bytes.data(), bytes.size(), kFuzzDir / "inputs"));
+  }
+}
+
+}  // namespace
