@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <limits>
 #include <type_traits>
 
 #include "mesopart/core/error.hpp"
@@ -30,6 +32,22 @@ std::vector<T> get_sized(ByteReader& in, std::size_t n, const char* name) {
         fmt::format("checkpoint holds {} particles but {} entries of '{}'", n, values.size(), name),
         "checkpoint", "the file is corrupt or was written by another version");
   return values;
+}
+
+/// Positions reach Box::wrap on the first set-up; a coordinate that is not finite or lies
+/// more box lengths away than the 32-bit image counter holds would make that undefined.
+void check_wrappable(const Box& box, const std::vector<Vec3>& x, const std::vector<Image>& image) {
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (int d = 0; d < 3; ++d) {
+      const double crossed =
+          box.periodic(d) ? std::floor((x[i][d] - box.lo()[d]) / box.length(d)) + image[i][d] : 0;
+      if (!std::isfinite(x[i][d]) ||
+          !(std::abs(crossed) <= std::numeric_limits<std::int32_t>::max()))
+        throw Error(fmt::format("particle {} of the checkpoint is at {} = {}, which no box "
+                                "wrapping can bring back",
+                                i, "xyz"[d], x[i][d]),
+                    "checkpoint", "the file is corrupt");
+    }
 }
 
 }  // namespace
@@ -123,6 +141,7 @@ void load_system(ByteReader& in, System& system) {
   std::vector<std::int64_t> tag = get_sized<std::int64_t>(in, n, "tag");
   std::vector<Image> image = get_sized<Image>(in, n, "image");
   std::vector<std::int32_t> body = get_sized<std::int32_t>(in, n, "body");
+  check_wrappable(box, x, image);
 
   BodyData bodies;
   bodies.com = in.get_vector<Vec3>();

@@ -7,6 +7,10 @@
 #include <cmath>
 #include <cstdint>
 
+#include <fmt/format.h>
+
+#include "mesopart/core/error.hpp"
+
 namespace mesopart {
 
 namespace {
@@ -237,6 +241,17 @@ void NeighborList::load_state(ByteReader& r) {
   builds_ = r.get<std::uint64_t>();
   box_ref_ = r.get<Vec3>();
   x_ref_ = r.get_vector<Vec3>();
+  // A resumed set-up wraps these positions into the box: each must be finite and within a
+  // few box lengths of it (they were inside at the build), or that wrap is undefined.
+  const double reach = 1e6 * std::max({std::abs(box_ref_[0]), std::abs(box_ref_[1]),
+                                       std::abs(box_ref_[2])});
+  for (const Vec3& x : x_ref_)
+    for (int d = 0; d < 3; ++d)
+      if (!(std::abs(x[d]) <= reach))
+        throw Error(fmt::format("checkpoint holds a neighbour-list reference position {} = {} "
+                                "that no box wrapping can bring back",
+                                "xyz"[d], x[d]),
+                    "checkpoint", "the file is corrupt");
 }
 
 }  // namespace mesopart

@@ -25,44 +25,40 @@ std::vector<unsigned char> read_bytes(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
+/// The files of tests/fuzz/regressions/<target>/ (none when a target has had no finding).
 std::vector<fs::path> regressions(const char* target) {
   std::vector<fs::path> files;
-  for (const auto& entry : fs::directory_iterator(kFuzzDir / "regressions" / target))
+  const fs::path dir = kFuzzDir / "regressions" / target;
+  if (!fs::is_directory(dir)) return files;
+  for (const auto& entry : fs::directory_iterator(dir))
     if (entry.is_regular_file()) files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   return files;
 }
 
-TEST(FuzzRegressions, ConfigInputsEndCleanly) {
-  const auto files = regressions("config");
-  ASSERT_FALSE(files.empty());
-  for (const fs::path& file : files) {
+}  // namespace
+
+TEST(FuzzRegressions, EveryFindingEndsCleanly) {
+  std::size_t replayed = 0;
+  for (const fs::path& file : regressions("config")) {
     SCOPED_TRACE(file.string());
     const auto bytes = read_bytes(file);
     EXPECT_NO_THROW(mesopart::fuzz::config_input(
         std::string_view(reinterpret_cast<const char*>(bytes.data()), bytes.size())));
+    ++replayed;
   }
-}
-
-TEST(FuzzRegressions, ExtxyzInputsEndCleanly) {
-  const auto files = regressions("extxyz");
-  ASSERT_FALSE(files.empty());
-  for (const fs::path& file : files) {
+  for (const fs::path& file : regressions("extxyz")) {
     SCOPED_TRACE(file.string());
     const auto bytes = read_bytes(file);
     EXPECT_NO_THROW(mesopart::fuzz::extxyz_input(bytes.data(), bytes.size()));
+    ++replayed;
   }
-}
-
-TEST(FuzzRegressions, CheckpointInputsEndCleanly) {
-  const auto files = regressions("checkpoint");
-  ASSERT_FALSE(files.empty());
-  for (const fs::path& file : files) {
+  for (const fs::path& file : regressions("checkpoint")) {
     SCOPED_TRACE(file.string());
     const auto bytes = read_bytes(file);
     EXPECT_NO_THROW(
         mesopart::fuzz::checkpoint_input(bytes.data(), bytes.size(), kFuzzDir / "inputs"));
+    ++replayed;
   }
+  EXPECT_GT(replayed, 0u) << "no inputs under " << (kFuzzDir / "regressions").string();
 }
-
-}  // namespace

@@ -2,11 +2,16 @@
 // once reached undefined behaviour or a crash; the files themselves are replayed by unit_fuzz.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <string>
+#include <vector>
 
 #include "scratch_dir.hpp"
+#include "mesopart/core/bytes.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/io/extxyz.hpp"
+#include "mesopart/io/system_state.hpp"
+#include "mesopart/neighbor/neighbor_list.hpp"
 
 using namespace mesopart;
 
@@ -77,4 +82,70 @@ TEST(FuzzFindings, ExtxyzImageNearTheLimitStillWraps) {
   const System s = system_from_frame(frame, species);
   EXPECT_DOUBLE_EQ(s.particles.x[0].x, 1.0);
   EXPECT_EQ(s.particles.image[0][0], 2147483647);
+}
+
+namespace {
+
+System one_particle_system() {
+  System s;
+  s.box = Box({0, 0, 0}, {2, 2, 2});
+  s.species.add({"A", 1.0, 0.5});
+  s.particles.add({1, 1, 1}, {}, 1.0, 0.5, 0, 0);
+  return s;
+}
+
+}  // namespace
+
+// A checkpoint's nan position reached Box::wrap in the resumed set-up (a fuzz_checkpoint
+// finding); 1e300 overflows the image counter the same way.
+TEST(FuzzFindings, CheckpointPositionThatCannotBeWrappedIsRefused) {
+  const System good = one_particle_system();
+  for (const double value : {std::nan(""), HUGE_VAL, 1e300}) {
+    SCOPED_TRACE(value);
+    System bad = good;
+    bad.particles.x[0].y = value;
+    ByteWriter w;
+    save_system(w, bad);
+    System loaded = good;
+    ByteReader r(w.bytes());
+    try {
+      load_system(r, loaded);
+      ADD_FAILURE() << "expected an Error";
+    } catch (const Error& e) {
+      EXPECT_NE(e.message().find("particle 0 of the checkpoint is at y = "), std::string::npos)
+          << e.what();
+      EXPECT_NE(e.message().find("which no box wrapping can bring back"), std::string::npos);
+    }
+  }
+  // In the box (and a little outside, as between list builds) it loads.
+  System near = good;
+  near.particles.x[0].y = 2.1;
+  ByteWriter w;
+  save_system(w, near);
+  System loaded = good;
+  ByteReader r(w.bytes());
+  load_system(r, loaded);
+  EXPECT_EQ(loaded.particles.x[0].y, 2.1);
+}
+
+// The neighbour list's reference positions are wrapped by a resumed set-up too.
+TEST(FuzzFindings, CheckpointNeighbourReferencePositionThatCannotBeWrappedIsRefused) {
+  for (const double value : {std::nan(""), 1e300}) {
+    SCOPED_TRACE(value);
+    ByteWriter w;  // NeighborList::save_state's layout: builds, box lengths, positions
+    w.put<std::uint64_t>(3);
+    w.put(Vec3{2, 2, 2});
+    w.put_vector(std::vector<Vec3>{{1, 1, 1}, {1, value, 1}});
+    NeighborList list;
+    ByteReader r(w.bytes());
+    EXPECT_THROW(list.load_state(r), Error);
+  }
+  ByteWriter w;
+  w.put<std::uint64_t>(3);
+  w.put(Vec3{2, 2, 2});
+  w.put_vector(std::vector<Vec3>{{1, 1, 1}, {1, 2.1, 1}});
+  NeighborList list;
+  ByteReader r(w.bytes());
+  list.load_state(r);
+  EXPECT_EQ(list.builds(), 3u);
 }
