@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/particles/elements.hpp"
 
 namespace mesopart {
 
@@ -25,25 +26,48 @@ namespace mesopart {
 
 namespace {
 
-void check_species_name(const std::string& name) {
-  const bool bad = name.empty() || std::any_of(name.begin(), name.end(), [](char c) {
+void check_word(const std::string& word, const char* what) {
+  const bool bad = word.empty() || std::any_of(word.begin(), word.end(), [](char c) {
                      return std::isspace(static_cast<unsigned char>(c)) || c == '"' || c == '\'';
                    });
   if (bad)
-    throw Error(fmt::format("species name '{}' cannot be written to extxyz", name), "extxyz",
+    throw Error(fmt::format("{} '{}' cannot be written to extxyz", what, word), "extxyz",
                 "extxyz columns are separated by whitespace: use a name without spaces or quotes");
 }
 
 }  // namespace
 
+ExtxyzColumns default_extxyz_columns(const System& system) {
+  ExtxyzColumns columns;
+  columns.elements = species_elements(system.species);
+  columns.omega = columns.orientation = !system.bodies.empty();
+  return columns;
+}
+
 void write_extxyz_frame(std::ostream& out, const System& system) {
+  write_extxyz_frame(out, system, default_extxyz_columns(system));
+}
+
+void write_extxyz_frame(std::ostream& out, const System& system, const ExtxyzColumns& columns) {
   const ParticleData& p = system.particles;
   const std::size_t n = p.n_local();
-  for (const Species& s : system.species.all()) check_species_name(s.name);
+  for (const Species& s : system.species.all()) check_word(s.name, "species name");
+  const std::vector<std::string> derived =
+      columns.elements.empty() ? species_elements(system.species) : std::vector<std::string>{};
+  const std::vector<std::string>& elements = columns.elements.empty() ? derived : columns.elements;
+  if (elements.size() < static_cast<std::size_t>(system.species.size()))
+    throw Error(fmt::format("{} element symbols for {} species", elements.size(),
+                            system.species.size()),
+                "extxyz");
+  for (const std::string& e : elements) check_word(e, "element symbol");
+  const bool given_orientations = columns.orientation && !columns.orientations.empty();
+  if (given_orientations && columns.orientations.size() != n)
+    throw Error(fmt::format("{} orientations for {} particles", columns.orientations.size(), n),
+                "extxyz");
 
   const Box& box = system.box;
   const Vec3 l = box.lengths();
-  // With rigid bodies a last column gives each sphere's body index (-1: a free particle), so
+  // With rigid bodies a column gives each sphere's body index (-1: a free particle), so
   // OVITO or ASE can colour or select whole bodies.
   const bool bodies = !system.bodies.empty();
   const auto tf = [&](int d) { return box.periodic(d) ? 'T' : 'F'; };
@@ -52,9 +76,10 @@ void write_extxyz_frame(std::ostream& out, const System& system) {
   fmt::format_to(it, "{}\n", n);
   fmt::format_to(it,
                  "Lattice=\"{} 0 0 0 {} 0 0 0 {}\" Origin=\"{} {} {}\" "
-                 "Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:1:mass:R:1:image:I:3{} "
-                 "Time={} Step={} pbc=\"{} {} {}\"\n",
+                 "Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:1:mass:R:1:image:I:3{}{}{}"
+                 ":species_name:S:1 Time={} Step={} pbc=\"{} {} {}\"\n",
                  l.x, l.y, l.z, box.lo().x, box.lo().y, box.lo().z, bodies ? ":body:I:1" : "",
+                 columns.omega ? ":omega:R:3" : "", columns.orientation ? ":orientation:R:4" : "",
                  system.time, system.step, tf(0), tf(1), tf(2));
   for (std::size_t i = 0; i < n; ++i) {
     const int k = p.species[i];
@@ -66,9 +91,24 @@ void write_extxyz_frame(std::ostream& out, const System& system) {
     const Vec3& x = p.x[i];
     const Vec3& v = p.v[i];
     const Image& img = p.image[i];
-    fmt::format_to(it, "{} {} {} {} {} {} {} {} {} {} {} {} {}", p.tag[i], system.species[k].name,
-                   x.x, x.y, x.z, v.x, v.y, v.z, p.radius[i], p.mass[i], img[0], img[1], img[2]);
+    fmt::format_to(it, "{} {} {} {} {} {} {} {} {} {} {} {} {}", p.tag[i],
+                   elements[static_cast<std::size_t>(k)], x.x, x.y, x.z, v.x, v.y, v.z,
+                   p.radius[i], p.mass[i], img[0], img[1], img[2]);
     if (bodies) fmt::format_to(it, " {}", p.body[i]);
+    if (columns.omega) {
+      const Vec3& w = p.omega[i];
+      fmt::format_to(it, " {} {} {}", w.x, w.y, w.z);
+    }
+    if (columns.orientation) {
+      const Quat q = given_orientations ? columns.orientations[i]
+                     : p.body[i] >= 0
+                         ? system.bodies.orientation[static_cast<std::size_t>(p.body[i])]
+                         : Quat::identity();
+      fmt::format_to(it, " {} {} {} {}", q.x, q.y, q.z, q.w);
+    }
+    *it++ = ' ';
+    const std::string& name = system.species[k].name;
+    buf.append(name.data(), name.data() + name.size());
     *it++ = '\n';
   }
   out.write(buf.data(), static_cast<std::streamsize>(buf.size()));
@@ -211,7 +251,8 @@ std::vector<double> parse_numbers(const KeyValue& kv, std::size_t expected,
 }
 
 /// What a Properties column means to us.
-enum class Role { id, species, pos, velo, radius, mass, image, other };
+enum class Role { id, species, pos, velo, radius, mass, image, omega, momenta, species_name, other };
+constexpr std::size_t kRoles = static_cast<std::size_t>(Role::other);
 
 struct Column {
   std::string name;
@@ -233,6 +274,10 @@ Role role_of(const std::string& name) {
   if (n == "radius" || n == "radii") return Role::radius;
   if (n == "mass" || n == "masses") return Role::mass;
   if (n == "image" || n == "map_shift") return Role::image;  // map_shift: OVITO's name
+  // omega: OVITO's name of its Angular Velocity property.
+  if (n == "omega" || n == "angular_velocity" || n == "angular_velocities") return Role::omega;
+  if (n == "momenta" || n == "momentum") return Role::momenta;  // ASE's name: m v
+  if (n == "species_name") return Role::species_name;
   return Role::other;
 }
 
@@ -242,7 +287,11 @@ struct Layout {
   std::string properties_text;  ///< as written in the file, for error messages
   /// Index into `columns` of each Role except `other`, or -1 (indices, not pointers, so a
   /// copied Layout stays valid).
-  std::array<int, 7> role_index{-1, -1, -1, -1, -1, -1, -1};
+  std::array<int, kRoles> role_index = [] {
+    std::array<int, kRoles> a{};
+    a.fill(-1);
+    return a;
+  }();
   const Column* column(Role r) const {
     const int k = role_index[static_cast<std::size_t>(r)];
     return k < 0 ? nullptr : &columns[static_cast<std::size_t>(k)];
@@ -294,7 +343,8 @@ Layout parse_properties(const std::string& text, const std::string& where) {
     std::string_view types;
     int n_cols;
   };
-  const Expect expect[7] = {{"I", 1}, {"SI", 1}, {"R", 3}, {"R", 3}, {"R", 1}, {"R", 1}, {"I", 3}};
+  const Expect expect[kRoles] = {{"I", 1}, {"SI", 1}, {"R", 3}, {"R", 3}, {"R", 1}, {"R", 1},
+                                 {"I", 3}, {"R", 3}, {"R", 3}, {"S", 1}};
   for (std::size_t index = 0; index < layout.columns.size(); ++index) {
     const Column& c = layout.columns[index];
     if (c.role == Role::other) continue;
@@ -430,6 +480,15 @@ bool ExtxyzReader::next(Frame& frame) {
   frame.has_radius = column_of(Role::radius) != nullptr;
   frame.has_mass = column_of(Role::mass) != nullptr;
   frame.has_image = column_of(Role::image) != nullptr;
+  frame.has_omega = column_of(Role::omega) != nullptr;
+  frame.has_momenta = column_of(Role::momenta) != nullptr;
+  frame.has_species_name = column_of(Role::species_name) != nullptr;
+  frame.where = where();
+  frame.other_columns.clear();
+  for (const Column& c : layout.columns)
+    if (c.role == Role::other) frame.other_columns.push_back(c.name);
+  frame.omega.clear();
+  frame.momenta.clear();
   frame.id.clear();
   frame.species.clear();
   frame.x.clear();
@@ -487,12 +546,17 @@ bool ExtxyzReader::next(Frame& frame) {
 
     const Column& species = *column_of(Role::species);
     if (species.type == 'I') integer(species, 0);
-    frame.species.emplace_back(fields[species.first]);
+    // The species_name column (ours) names the species; the species column then holds the
+    // element symbols written for ASE.
+    const Column* name = column_of(Role::species_name);
+    frame.species.emplace_back(fields[(name ? *name : species).first]);
     frame.x.push_back(vec3(*column_of(Role::pos)));
     if (frame.has_id) frame.id.push_back(integer(*column_of(Role::id), 0));
     if (frame.has_velocity) frame.v.push_back(vec3(*column_of(Role::velo)));
     if (frame.has_radius) frame.radius.push_back(real(*column_of(Role::radius), 0));
     if (frame.has_mass) frame.mass.push_back(real(*column_of(Role::mass), 0));
+    if (frame.has_omega) frame.omega.push_back(vec3(*column_of(Role::omega)));
+    if (frame.has_momenta) frame.momenta.push_back(vec3(*column_of(Role::momenta)));
     if (frame.has_image) {
       const Column& c = *column_of(Role::image);
       Image img{};
@@ -514,11 +578,12 @@ bool ExtxyzReader::next(Frame& frame) {
 // ---------------------------------------------------------------------------------------------
 
 System system_from_frame(const Frame& frame, SpeciesTable& species) {
+  const std::string where = frame.where.empty() ? std::string("extxyz frame") : frame.where;
   const std::size_t n = frame.x.size();
   const auto check_size = [&](bool present, std::size_t size, const char* name) {
     if (present && size != n)
       throw Error(fmt::format("frame has {} positions but {} entries of '{}'", n, size, name),
-                  "extxyz frame");
+                  where);
   };
   check_size(true, frame.species.size(), "species");
   check_size(frame.has_id, frame.id.size(), "id");
@@ -526,12 +591,26 @@ System system_from_frame(const Frame& frame, SpeciesTable& species) {
   check_size(frame.has_radius, frame.radius.size(), "radius");
   check_size(frame.has_mass, frame.mass.size(), "mass");
   check_size(frame.has_image, frame.image.size(), "image");
+  check_size(frame.has_omega, frame.omega.size(), "omega");
+  check_size(frame.has_momenta, frame.momenta.size(), "momenta");
 
   System system;
   system.box = frame.box;
   system.step = frame.step;
   system.time = frame.time;
 
+  // A file of element symbols only (ASE's, or ours read without the species_name column) still
+  // finds a species whose element is the symbol, when exactly one species has it.
+  const std::vector<std::string> elements = species_elements(species);
+  const auto by_element = [&](const std::string& symbol) {
+    int found = -1;
+    for (std::size_t k = 0; k < elements.size(); ++k)
+      if (elements[k] == symbol) {
+        if (found >= 0) return -1;
+        found = static_cast<int>(k);
+      }
+    return found;
+  };
   std::unordered_map<std::string, int> species_index;
   std::unordered_set<std::int64_t> seen_ids;
   for (std::size_t i = 0; i < n; ++i) {
@@ -539,6 +618,7 @@ System system_from_frame(const Frame& frame, SpeciesTable& species) {
     auto found = species_index.find(name);
     if (found == species_index.end()) {
       int k = species.find(name);
+      if (k < 0 && !frame.has_species_name) k = by_element(name);
       if (k < 0) {
         Species s;
         s.name = name;
@@ -551,18 +631,43 @@ System system_from_frame(const Frame& frame, SpeciesTable& species) {
     if (tag < 0)
       throw Error(
           fmt::format("particle {} of the frame has id {}; ids must be non-negative", i, tag),
-          "extxyz frame");
+          where);
     if (!seen_ids.insert(tag).second)
-      throw Error(fmt::format("id {} appears twice in the frame", tag), "extxyz frame",
+      throw Error(fmt::format("id {} appears twice in the frame", tag), where,
                   "every particle needs its own id");
     const double mass = frame.has_mass ? frame.mass[i] : species[k].mass;
     const double radius = frame.has_radius ? frame.radius[i] : species[k].radius;
-    const Vec3 v = frame.has_velocity ? frame.v[i] : Vec3{};
+    Vec3 v{};
+    if (frame.has_momenta) {
+      if (!(mass > 0.0) || !std::isfinite(mass))
+        throw Error(fmt::format("particle {} (id {}) has momenta but mass {}: the velocity "
+                                "p / m is undefined",
+                                i, tag, mass),
+                    where, "give the particle a positive mass (masses column or [[species]] mass)");
+      v = frame.momenta[i] / mass;
+    }
+    if (frame.has_velocity) {
+      // Both columns: velo is used, and momenta must say the same (else one of them is stale).
+      if (frame.has_momenta) {
+        const Vec3 p = frame.v[i] * mass;
+        const Vec3 d = p - frame.momenta[i];
+        const double scale = std::max(norm(p), norm(frame.momenta[i]));
+        if (norm(d) > 1e-9 * scale)
+          throw Error(fmt::format("particle {} (id {}): momenta ({}, {}, {}) is not mass {} "
+                                  "times velo ({}, {}, {})",
+                                  i, tag, frame.momenta[i].x, frame.momenta[i].y,
+                                  frame.momenta[i].z, mass, frame.v[i].x, frame.v[i].y,
+                                  frame.v[i].z),
+                      where, "give the velocities once: either velo or momenta");
+      }
+      v = frame.v[i];
+    }
     Vec3 x = frame.x[i];
     Image image = frame.has_image ? frame.image[i] : Image{0, 0, 0};
     system.box.wrap(x, image);
     const std::size_t index = system.particles.add(x, v, mass, radius, k, tag);
     system.particles.image[index] = image;
+    if (frame.has_omega) system.particles.omega[index] = frame.omega[i];
   }
   system.species = species;
   return system;

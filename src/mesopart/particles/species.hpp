@@ -17,6 +17,10 @@ struct Species {
   bool frozen = false;
   Vec3 move_velocity{};     ///< a frozen particle's prescribed velocity (after move_start)
   double move_start = 0.0;  ///< time from which a frozen particle moves at move_velocity
+  /// Element symbol of the species column of extxyz files (ASE reads symbols only); empty: one
+  /// derived from the name or the species index (particles/elements.hpp).
+  std::string element{};
+  Vec3 omega{};  ///< initial angular velocity of the particles [particles] creates of it
 };
 
 class SpeciesTable {

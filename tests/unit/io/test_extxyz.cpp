@@ -106,9 +106,9 @@ TEST(Extxyz, HeaderLineFollowsExtxyzConventions) {
   EXPECT_EQ(frame_text(s),
             "1\n"
             "Lattice=\"2 0 0 0 3 0 0 0 4.5\" Origin=\"-1 0 2\" "
-            "Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:1:mass:R:1:image:I:3 "
-            "Time=0.2 Step=40 pbc=\"T T F\"\n"
-            "7 Ar 0.25 1.5 3 0.1 -0.2 0 0.5 39.948 1 0 -2\n");
+            "Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:1:mass:R:1:image:I:3:"
+            "species_name:S:1 Time=0.2 Step=40 pbc=\"T T F\"\n"
+            "7 Ar 0.25 1.5 3 0.1 -0.2 0 0.5 39.948 1 0 -2 Ar\n");
 }
 
 TEST(Extxyz, WriteReadRoundTripIsBitExact) {
@@ -222,8 +222,8 @@ TEST(Extxyz, WrittenFileColumnCountMessage) {
   text += "\n";
   const std::string path = dir.write("cut.xyz", text);
   expect_read_error(path, 4,
-                    "expected 13 columns (Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:"
-                    "1:mass:R:1:image:I:3), found 12");
+                    "expected 14 columns (Properties=id:I:1:species:S:1:pos:R:3:velo:R:3:radius:R:"
+                    "1:mass:R:1:image:I:3:species_name:S:1), found 13");
 }
 
 TEST(Extxyz, BadNumberNamesColumn) {
@@ -365,4 +365,164 @@ TEST(Extxyz, RefusesSpeciesNameWithSpace) {
 
 TEST(Extxyz, MissingFile) {
   EXPECT_THROW(ExtxyzReader("/nonexistent/dir/traj.xyz"), Error);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Element symbols for ASE, the species_name column, omega, orientation and momenta
+
+TEST(Extxyz, SpeciesColumnHoldsElementsAndNamesGoToTheirOwnColumn) {
+  System s;
+  s.box = Box({0, 0, 0}, {4, 4, 4}, {true, true, true});
+  s.species.add({"grain", 1.0, 0.5});
+  Species wall{"wall", 2.0, 0.5};
+  wall.element = "Fe";
+  s.species.add(wall);
+  s.species.add({"Si", 1.0, 0.5});
+  s.particles.add({1, 1, 1}, {}, 1.0, 0.5, 0, 0);
+  s.particles.add({2, 2, 2}, {}, 2.0, 0.5, 1, 1);
+  s.particles.add({3, 3, 3}, {}, 1.0, 0.5, 2, 2);
+  const std::string text = frame_text(s);
+  // grain: not a symbol, so the lightest free element (H); wall: its element; Si: its name.
+  EXPECT_NE(text.find("\n0 H 1 1 1 0 0 0 0.5 1 0 0 0 grain\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n1 Fe 2 2 2 0 0 0 0.5 2 0 0 0 wall\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("\n2 Si 3 3 3 0 0 0 0.5 1 0 0 0 Si\n"), std::string::npos) << text;
+
+  // Read back, the species are the names (not the elements).
+  ScratchDir dir;
+  ExtxyzReader reader(dir.write("named.xyz", text));
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_TRUE(frame.has_species_name);
+  EXPECT_EQ(frame.species, (std::vector<std::string>{"grain", "wall", "Si"}));
+  EXPECT_TRUE(frame.other_columns.empty());
+  SpeciesTable table = s.species;
+  const System back = system_from_frame(frame, table);
+  EXPECT_EQ(table.size(), 3);
+  EXPECT_EQ(back.particles.species, (std::vector<int>{0, 1, 2}));
+}
+
+TEST(Extxyz, ElementFileWithoutNamesFindsTheSpeciesOfThatElement) {
+  // An ASE-written file has only the species (element) column.
+  ScratchDir dir;
+  const std::string path = dir.write(
+      "ase.xyz", "3\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3 pbc=\"T T T\"\n"
+                 "H 1 1 1\nHe 2 2 2\nH 3 3 3\n");
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_FALSE(frame.has_species_name);
+  SpeciesTable table;
+  table.add({"small", 1.0, 0.5});  // derived element H
+  table.add({"large", 1.0, 0.7});  // derived element He
+  const System s = system_from_frame(frame, table);
+  EXPECT_EQ(table.size(), 2);
+  EXPECT_EQ(s.particles.species, (std::vector<int>{0, 1, 0}));
+  EXPECT_EQ(s.particles.radius[1], 0.7);
+}
+
+TEST(Extxyz, OmegaIsWrittenWhenAskedAndReadBack) {
+  System s = sample_system(30, 2);
+  for (std::size_t i = 0; i < s.particles.n_local(); ++i)
+    s.particles.omega[i] = {0.5 * static_cast<double>(i), -1e-17, 3.25e8};
+  ExtxyzColumns columns = default_extxyz_columns(s);
+  EXPECT_FALSE(columns.omega);  // no bodies, nothing asked
+  columns.omega = true;
+  std::ostringstream out;
+  write_extxyz_frame(out, s, columns);
+  EXPECT_NE(out.str().find(":image:I:3:omega:R:3:species_name:S:1 "), std::string::npos);
+  ScratchDir dir;
+  ExtxyzReader reader(dir.write("spin.xyz", out.str()));
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  expect_frame_matches(frame, s);
+  ASSERT_TRUE(frame.has_omega);
+  SpeciesTable table = s.species;
+  const System back = system_from_frame(frame, table);
+  for (std::size_t i = 0; i < s.particles.n_local(); ++i)
+    EXPECT_TRUE(same_bits(back.particles.omega[i], s.particles.omega[i])) << i;
+
+  // Without the column, a file starts every particle at rest.
+  ExtxyzReader plain(dir.write("plain.xyz", frame_text(s)));
+  ASSERT_TRUE(plain.next(frame));
+  EXPECT_FALSE(frame.has_omega);
+  const System still = system_from_frame(frame, table);
+  EXPECT_EQ(still.particles.omega[3], (Vec3{}));
+}
+
+TEST(Extxyz, RigidBodyMembersCarryTheBodyOrientationAsXyzw) {
+  System s;
+  s.box = Box({0, 0, 0}, {5, 5, 5}, {true, true, true});
+  s.species.add({"bead", 1.0, 0.5});
+  s.particles.add({1, 1, 1}, {}, 1.0, 0.5, 0, 0);
+  s.particles.add({2, 1, 1}, {}, 1.0, 0.5, 0, 1);
+  s.particles.add({4, 4, 4}, {}, 1.0, 0.5, 0, 2);  // free
+  s.particles.body = {0, 0, -1};
+  s.particles.omega[0] = s.particles.omega[1] = {0, 0, 2};
+  s.bodies.com = {{1.5, 1, 1}};
+  s.bodies.orientation = {Quat{0.5, 0.5, -0.5, 0.5}};
+  const std::string text = frame_text(s);
+  EXPECT_NE(text.find(":image:I:3:body:I:1:omega:R:3:orientation:R:4:species_name:S:1 "),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\n1 H 2 1 1 0 0 0 0.5 1 0 0 0 0 0 0 2 0.5 -0.5 0.5 0.5 bead\n"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("\n2 H 4 4 4 0 0 0 0.5 1 0 0 0 -1 0 0 0 0 0 0 1 bead\n"), std::string::npos)
+      << text;
+  // The orientation column is not state a file start keeps: it is reported as unused.
+  ScratchDir dir;
+  ExtxyzReader reader(dir.write("bodies.xyz", text));
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  EXPECT_EQ(frame.other_columns, (std::vector<std::string>{"body", "orientation"}));
+  EXPECT_EQ(frame.where, (dir.path() / "bodies.xyz").string() + ":2");
+}
+
+TEST(Extxyz, MomentaBecomeVelocitiesOverTheMass) {
+  ScratchDir dir;
+  // As ASE writes atoms with set_masses and set_momenta (or set_velocities).
+  const std::string path = dir.write(
+      "ase_momenta.xyz",
+      "2\nLattice=\"4 0 0 0 4 0 0 0 4\" Properties=species:S:1:pos:R:3:masses:R:1:momenta:R:3 "
+      "pbc=\"T T T\"\n"
+      "Ar 1 1 1 2.0 1.0 -2.0 0.5\nAr 2 2 2 4.0 4.0 0.0 -8.0\n");
+  ExtxyzReader reader(path);
+  Frame frame;
+  ASSERT_TRUE(reader.next(frame));
+  ASSERT_TRUE(frame.has_momenta);
+  SpeciesTable table;
+  table.add({"Ar", 1.0, 0.5});
+  System s = system_from_frame(frame, table);
+  EXPECT_EQ(s.particles.v[0], (Vec3{0.5, -1.0, 0.25}));
+  EXPECT_EQ(s.particles.v[1], (Vec3{1.0, 0.0, -2.0}));
+  EXPECT_EQ(s.particles.mass[1], 4.0);
+
+  // Without masses, the species mass divides.
+  frame.has_mass = false;
+  frame.mass.clear();
+  table[0].mass = 0.5;
+  s = system_from_frame(frame, table);
+  EXPECT_EQ(s.particles.v[0], (Vec3{2.0, -4.0, 1.0}));
+
+  // velo and momenta that disagree are refused, naming the file.
+  frame.has_velocity = true;
+  frame.v = {{2.0, -4.0, 1.0}, {8.0, 0.0, -15.0}};  // the second should be (8, 0, -16)
+  try {
+    system_from_frame(frame, table);
+    ADD_FAILURE() << "expected an Error";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.where(), path + ":2");
+    EXPECT_NE(e.message().find("momenta"), std::string::npos) << e.what();
+  }
+  frame.v[1] = {8.0, 0.0, -16.0};
+  EXPECT_EQ(system_from_frame(frame, table).particles.v[1], (Vec3{8.0, 0.0, -16.0}));
+}
+
+TEST(Extxyz, RefusesElementWithSpace) {
+  System s;
+  s.species.add({"A", 1, 1});
+  ExtxyzColumns columns;
+  columns.elements = {"H e"};
+  std::ostringstream out;
+  EXPECT_THROW(write_extxyz_frame(out, s, columns), Error);
 }

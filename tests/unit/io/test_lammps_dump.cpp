@@ -43,3 +43,33 @@ TEST(LammpsDump, FramesAppend) {
   const std::string text = out.str();
   EXPECT_EQ(text.find("ITEM: TIMESTEP\n10\n"), text.size() / 2);
 }
+
+TEST(LammpsDump, OmegaAndBodyQuaternionUseLammpsColumnNames) {
+  System s;
+  s.box = Box({0, 0, 0}, {4, 4, 4}, {true, true, true});
+  s.species.add({"grain", 1, 0.5});
+  s.particles.add({1, 1, 1}, {}, 1, 0.5, 0, 0);
+  s.particles.omega[0] = {0.5, -1, 2};
+  std::ostringstream spin;
+  write_lammps_dump_frame(spin, s, true);
+  EXPECT_NE(spin.str().find("ITEM: ATOMS id type x y z vx vy vz ix iy iz radius mass omegax "
+                            "omegay omegaz\n1 1 1 1 1 0 0 0 0 0 0 0.5 1 0.5 -1 2\n"),
+            std::string::npos)
+      << spin.str();
+  std::ostringstream plain;
+  write_lammps_dump_frame(plain, s);  // no bodies, not asked: unchanged layout
+  EXPECT_NE(plain.str().find("radius mass\n1 1 1 1 1 0 0 0 0 0 0 0.5 1\n"), std::string::npos);
+
+  // A rigid body member: its body's quaternion, scalar first as LAMMPS writes quatw first.
+  s.particles.add({2, 2, 2}, {}, 1, 0.5, 0, 1);
+  s.particles.body = {0, -1};
+  s.bodies.com = {{1, 1, 1}};
+  s.bodies.orientation = {Quat{0.5, 0.5, -0.5, 0.5}};
+  std::ostringstream body;
+  write_lammps_dump_frame(body, s);
+  EXPECT_NE(body.str().find("omegax omegay omegaz quatw quati quatj quatk\n"
+                            "1 1 1 1 1 0 0 0 0 0 0 0.5 1 0.5 -1 2 0.5 0.5 -0.5 0.5\n"
+                            "2 1 2 2 2 0 0 0 0 0 0 0.5 1 0 0 0 1 0 0 0\n"),
+            std::string::npos)
+      << body.str();
+}
