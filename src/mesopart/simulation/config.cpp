@@ -5,6 +5,8 @@
 #include <fmt/ranges.h>
 
 #include <algorithm>
+#include <array>
+#include <cctype>
 #include <cmath>
 #include <deque>
 #include <filesystem>
@@ -25,6 +27,7 @@
 #include "mesopart/interactions/registry.hpp"
 #include "mesopart/io/extxyz.hpp"
 #include "mesopart/io/toml_schema.hpp"
+#include "mesopart/particles/elements.hpp"
 #include "mesopart/particles/insertion.hpp"
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/velocities.hpp"
@@ -108,10 +111,19 @@ SpeciesTable read_species(const TomlTable& root) {
     s.mass = t.optional<double>("mass", 1.0, Range::positive());
     s.radius = t.optional<double>("radius", 0.5, Range::positive());
     s.frozen = t.optional<bool>("frozen", false);
+    s.element = t.optional<std::string>("element", "");
+    if (t.has("element") && !is_element_symbol(s.element))
+      t.fail("element",
+             fmt::format("{} = \"{}\" is not a chemical element symbol", t.key_path("element"),
+                         s.element),
+             "trajectories write it in the species column, which ASE reads as an element: give "
+             "a symbol such as \"Si\" or \"Ar\" (capital first letter), or leave the key out");
     if (s.frozen) {
+      t.forbid("omega", "a frozen species does not turn");
       s.move_velocity = t.optional<Vec3>("move_velocity", Vec3{});
       s.move_start = t.optional<double>("move_start", 0.0, Range::non_negative());
     } else {
+      s.omega = t.optional<Vec3>("omega", Vec3{});
       t.forbid("move_velocity",
                "only a frozen species (frozen = true) moves at a prescribed "
                "velocity");
@@ -345,6 +357,53 @@ void fill_random(const TomlTable& t, const BoxSpec& box_spec, System& system) {
   }
 }
 
+std::string lowercase(std::string text) {
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return text;
+}
+
+/// Per-particle columns a file may carry that describe no state of a particle here: forces and
+/// per-atom energies (recomputed from the positions) and OVITO's display properties.
+bool derived_column(const std::string& name) {
+  static const std::array<std::string_view, 8> derived{
+      "force", "forces", "energies", "local_energy", "color", "transparency", "selection",
+      "structure_type"};
+  return std::find(derived.begin(), derived.end(), lowercase(name)) != derived.end();
+}
+
+/// A column the reader keeps none of (Frame::other_columns) would be state silently lost: a
+/// rigid-body membership, an orientation, a charge. Refused unless derived or listed in
+/// `ignored` (ignore_columns).
+void check_columns_used(const TomlTable& t, const std::string& path, const Frame& frame,
+                        const std::vector<std::string>& ignored) {
+  for (const std::string& name : ignored)
+    if (std::find(frame.other_columns.begin(), frame.other_columns.end(), name) ==
+        frame.other_columns.end())
+      t.fail("ignore_columns",
+             fmt::format("{} lists '{}', but '{}' has no such column that would be ignored",
+                         t.key_path("ignore_columns"), name, path),
+             frame.other_columns.empty()
+                 ? std::string("the file has no unused columns: leave ignore_columns out")
+                 : fmt::format("its unused columns are {}", quoted(frame.other_columns)));
+  for (const std::string& name : frame.other_columns) {
+    if (derived_column(name) ||
+        std::find(ignored.begin(), ignored.end(), name) != ignored.end())
+      continue;
+    const std::string lower = lowercase(name);
+    const std::string why =
+        lower == "body" || lower == "orientation"
+            ? "particles read from a file are free spheres (rigid bodies come from [[body]]), "
+              "so their body membership and orientation would be lost"
+            : "mesopart reads id, species, species_name, pos, velo or momenta, mass or masses, "
+              "radius, image and omega, and would drop this column's values";
+    throw Error(fmt::format("column '{}' of '{}' is not used: {}", name, path, why),
+                frame.where,
+                fmt::format("to start from the file anyway, add ignore_columns = [\"{}\"] to "
+                            "[particles]",
+                            name));
+  }
+}
+
 void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path& input_dir,
                     System& system) {
   const std::string file = t.required<std::string>("file");
@@ -356,6 +415,7 @@ void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path&
   for (const char* key : {"count", "lattice", "number_density", "packing_fraction", "species",
                           "composition", "radius_distribution"})
     t.forbid(key, "source = \"file\" takes the particles from the file");
+  const auto ignored = t.optional<std::vector<std::string>>("ignore_columns", {});
 
   ExtxyzReader reader(path.string());
   // frame >= 0 counts from the start; frame < 0 from the end (-1 = the last frame).
@@ -380,6 +440,7 @@ void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path&
                        path.string(), read),
            "frame = 0 is the first frame, frame = -1 the last");
   Frame chosen = std::move(frames.front());
+  check_columns_used(t, path.string(), chosen, ignored);
   if (box_spec.box) {
     chosen.box = *box_spec.box;
   } else if (box_spec.periodic_given) {
@@ -393,6 +454,10 @@ void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path&
            fmt::format("'{}' holds species '{}', which no [[species]] defines", path.string(),
                        species[declared].name),
            fmt::format("the species defined are {}", quoted(species_names(system.species))));
+  // Without an omega column the particles start with their species' spin.
+  if (!chosen.has_omega)
+    for (std::size_t i = 0; i < loaded.particles.n_local(); ++i)
+      loaded.particles.omega[i] = system.species[loaded.particles.species[i]].omega;
   system.box = loaded.box;
   system.particles = std::move(loaded.particles);
   // A file starts a new run: the clock restarts whatever Step/Time the frame carries.
@@ -416,11 +481,31 @@ std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
   if (source != "file") {
     t.forbid("file", "it is used only with source = \"file\"");
     t.forbid("frame", "it is used only with source = \"file\"");
+    t.forbid("ignore_columns", "it is used only with source = \"file\"");
   }
   if (source == "random") t.forbid("number_density", "use packing_fraction or a [box]");
+  // A file replaces the particles; a lattice or an insertion adds to those already there
+  // (substrates, rigid-body members).
+  const std::size_t first = source == "file" ? 0 : system.particles.n_local();
   if (source == "lattice") fill_lattice(t, box, system);
   if (source == "random") fill_random(t, box, system);
   if (source == "file") fill_from_file(t, box, input_dir, system);
+  // Initial spin: [particles] omega for every particle of the table, else the species' omega
+  // (a file's omega column, when it has one, was read already).
+  const auto omega = t.find<Vec3>("omega");
+  ParticleData& p = system.particles;
+  for (std::size_t i = first; i < p.n_local(); ++i)
+    if (omega)
+      p.omega[i] = *omega;
+    else if (source != "file")
+      p.omega[i] = system.species[p.species[i]].omega;
+  if (omega)
+    for (std::size_t i = first; i < p.n_local(); ++i)
+      if (system.species[p.species[i]].frozen)
+        t.fail("omega",
+               fmt::format("{} would turn particles of species '{}', which is frozen",
+                           t.key_path("omega"), system.species[p.species[i]].name),
+               "a frozen species does not turn: set omega in the [[species]] of the others");
   auto kT = t.find<double>("temperature", Range::non_negative());
   if (!kT && source != "file") kT = 0.0;
   if (kT && assign_velocities)
@@ -795,6 +880,31 @@ std::unique_ptr<Integrator> read_barostat(const TomlTable& root, const System& s
   return std::make_unique<BerendsenBarostat>(std::move(inner), params);
 }
 
+/// An initial spin ([[species]] or [particles] omega) only means something to an integrator that
+/// turns the spheres: elsewhere it would be silently dropped, so it is refused.
+void check_spins_used(const TomlTable& root, const System& system, bool turns_spheres) {
+  if (turns_spheres) return;
+  const std::string style = root.table("integrator").optional<std::string>("style", "");
+  const std::string hint =
+      "use [integrator] style = \"nve_sphere\" (translation and rotation), or leave omega out";
+  const std::vector<TomlTable> species = root.tables("species");
+  for (std::size_t k = 0; k < species.size(); ++k)
+    if (species[k].has("omega") && norm2(system.species[static_cast<int>(k)].omega) > 0.0)
+      species[k].fail("omega",
+                      fmt::format("{} gives species '{}' a spin, but style = \"{}\" does not turn "
+                                  "spheres",
+                                  species[k].key_path("omega"), system.species[static_cast<int>(k)].name,
+                                  style),
+                      hint);
+  const TomlTable particles = root.table("particles");
+  if (particles.has("omega"))
+    particles.fail("omega",
+                   fmt::format("{} gives the particles a spin, but style = \"{}\" does not turn "
+                               "spheres",
+                               particles.key_path("omega"), style),
+                   hint);
+}
+
 MinimizePlan read_minimize(const TomlTable& root, double dt, double skin) {
   const TomlTable t = root.table("minimize");
   MinimizePlan plan;
@@ -820,8 +930,9 @@ struct Outputs {
   std::uint64_t progress_every = 1;
 };
 
+/// `rotating`: the particles turn (granular spheres, rigid bodies), so trajectories carry omega.
 Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uint64_t steps,
-                    const GranularParts& granular, Simulation& sim) {
+                    const GranularParts& granular, bool rotating, Simulation& sim) {
   const TomlTable t = root.table("output");
   Outputs out;
   const std::string dir = t.optional<std::string>("directory", ".");
@@ -851,10 +962,14 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
     const auto every = traj.optional<std::uint64_t>("every", 1000);
     const std::string path = output_path(out.directory, file);
     if (every > 0) {
-      if (format == "extxyz")
-        sim.add_observer(std::make_unique<ExtxyzWriter>(path, every, append));
-      else
-        sim.add_observer(std::make_unique<LammpsDumpWriter>(path, every, append));
+      if (format == "extxyz") {
+        // Fixed now, from the input's species: a resumed run writes the same columns.
+        ExtxyzColumns columns = default_extxyz_columns(sim.system());
+        columns.omega = rotating;
+        sim.add_observer(std::make_unique<ExtxyzWriter>(path, every, append, std::move(columns)));
+      } else {
+        sim.add_observer(std::make_unique<LammpsDumpWriter>(path, every, append, rotating));
+      }
     }
     traj.finish();
   }
@@ -1005,8 +1120,12 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
 
   const GranularParts granular = read_granular(root, system, interactions);
 
-  std::unique_ptr<Integrator> integrator =
-      read_barostat(root, system, read_integrator(root, system, dpd));
+  std::unique_ptr<Integrator> inner = read_integrator(root, system, dpd);
+  // Only nve_sphere turns free spheres; the rigid styles turn bodies (their members carry the
+  // body's angular velocity).
+  const bool turns_spheres = inner->name() == "nve_sphere";
+  check_spins_used(root, system, turns_spheres);
+  std::unique_ptr<Integrator> integrator = read_barostat(root, system, std::move(inner));
   if (granular.any() && integrator->name() != "nve_sphere") {
     const TomlTable it = root.table("integrator");
     it.fail("style",
@@ -1043,7 +1162,8 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
   sim.neighbor_list().set_skin(skin);
   sim.set_sort_every(sort_every);
 
-  const Outputs out = read_output(root, options, config.steps, granular, sim);
+  const Outputs out = read_output(root, options, config.steps, granular,
+                                  turns_spheres || !sim.system().bodies.empty(), sim);
   config.output_directory = out.directory.string();
   config.checkpoint = out.checkpoint;
   config.progress_every = out.progress_every;

@@ -122,12 +122,24 @@ System EventDrivenSimulation::frame() const {
   s.species.add({"cube", 1.0, 0.5 * edge_});
   const std::vector<Vec3> x = cubes_->wrapped_positions();
   const std::vector<Vec3> v = cubes_->velocities();
+  const std::vector<Vec3> omega = cubes_->angular_velocities();
   for (std::size_t i = 0; i < x.size(); ++i) {
     const std::size_t k =
         s.particles.add(x[i], v[i], 1.0, 0.5 * edge_, 0, static_cast<std::int64_t>(i));
     s.particles.image[k] = cubes_->images()[i];
+    s.particles.omega[k] = omega[i];
   }
   return s;
+}
+
+void EventDrivenSimulation::write_trajectory_frame(std::ostream& out) const {
+  const System s = frame();
+  ExtxyzColumns columns = default_extxyz_columns(s);
+  if (cubes_) {
+    columns.omega = columns.orientation = true;
+    columns.orientations = cubes_->orientations();
+  }
+  write_extxyz_frame(out, s, columns);
 }
 
 std::string event_driven_thermo_header() {
@@ -341,7 +353,7 @@ EventDrivenSample EventDrivenSimulation::run(
     if (msd && k % schedule.msd_every == 0)
       msd->add_frame(time() - start, ids, unwrapped_centres());
     if (trajectory.is_open() && k % schedule.trajectory_every == 0)
-      write_extxyz_frame(trajectory, frame());
+      write_trajectory_frame(trajectory);
   };
   EventDrivenSample last;
   // The whole run's position after sample k, written atomically. The engine's state is saved

@@ -82,8 +82,10 @@ class EventDrivenSimulation {
   std::vector<Vec3> wrapped_centres() const;
   void check_no_overlaps() const;
   /// The particle frame now (spheres: the spheres; cubes: one particle per cube centre, of
-  /// radius edge/2, species "cube"), for the writers.
+  /// radius edge/2, species "cube", with its angular velocity), for the writers.
   System frame() const;
+  /// Writes frame() as one extxyz frame; cubes also get omega:R:3 and orientation:R:4.
+  void write_trajectory_frame(std::ostream& out) const;
 
   /// Runs the schedule, writing its files (and checkpoints, when the schedule asks); after
   /// load_state it continues the checkpointed run instead. `progress(done, total)` after every

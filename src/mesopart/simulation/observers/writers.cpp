@@ -78,16 +78,22 @@ void ThermoWriter::observe(const Simulation& sim) {
   *out_ << '\n';
 }
 
-ExtxyzWriter::ExtxyzWriter(std::string path, std::uint64_t every, bool append)
-    : Observer(every), out_(open_output(path, append)) {}
+ExtxyzWriter::ExtxyzWriter(std::string path, std::uint64_t every, bool append,
+                           std::optional<ExtxyzColumns> columns)
+    : Observer(every), out_(open_output(path, append)), columns_(std::move(columns)) {}
 
-void ExtxyzWriter::observe(const Simulation& sim) { write_extxyz_frame(*out_, sim.system()); }
+void ExtxyzWriter::observe(const Simulation& sim) {
+  if (columns_)
+    write_extxyz_frame(*out_, sim.system(), *columns_);
+  else
+    write_extxyz_frame(*out_, sim.system());
+}
 
-LammpsDumpWriter::LammpsDumpWriter(std::string path, std::uint64_t every, bool append)
-    : Observer(every), out_(open_output(path, append)) {}
+LammpsDumpWriter::LammpsDumpWriter(std::string path, std::uint64_t every, bool append, bool omega)
+    : Observer(every), out_(open_output(path, append)), omega_(omega) {}
 
 void LammpsDumpWriter::observe(const Simulation& sim) {
-  write_lammps_dump_frame(*out_, sim.system());
+  write_lammps_dump_frame(*out_, sim.system(), omega_ || !sim.system().bodies.empty());
 }
 
 std::string CheckpointWriter::path_for(std::uint64_t step) const {

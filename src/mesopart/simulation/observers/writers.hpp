@@ -4,8 +4,10 @@
 #pragma once
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <string>
 
+#include "mesopart/io/extxyz.hpp"
 #include "mesopart/simulation/observer.hpp"
 
 namespace mesopart {
@@ -61,26 +63,34 @@ class ThermoWriter final : public Observer {
   OutputFile out_;
 };
 
+/// Extended-XYZ trajectory. The column layout is fixed when the run is built: `columns` (its
+/// element symbols taken from the input's species, so a resumed run writes the same ones), or
+/// default_extxyz_columns of each frame's System when not given.
 class ExtxyzWriter final : public Observer {
  public:
-  ExtxyzWriter(std::string path, std::uint64_t every, bool append);
+  ExtxyzWriter(std::string path, std::uint64_t every, bool append,
+               std::optional<ExtxyzColumns> columns = std::nullopt);
   std::string name() const override { return "extxyz"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
 
  private:
   OutputFile out_;
+  std::optional<ExtxyzColumns> columns_;
 };
 
+/// LAMMPS text dump; `omega`: with the omegax omegay omegaz columns (rigid bodies add them
+/// anyway).
 class LammpsDumpWriter final : public Observer {
  public:
-  LammpsDumpWriter(std::string path, std::uint64_t every, bool append);
+  LammpsDumpWriter(std::string path, std::uint64_t every, bool append, bool omega = false);
   std::string name() const override { return "lammps_dump"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
 
  private:
   OutputFile out_;
+  bool omega_;
 };
 
 /// Writes the whole state atomically (temp file + rename) to `path`, replacing the last one;
