@@ -29,6 +29,7 @@ endif()
 
 add_subdirectory(src)
 add_subdirectory(apps/mesopart)
+add_subdirectory(validation)
 
 if(MESOPART_TESTS)
   enable_testing()
