@@ -90,13 +90,16 @@ struct ImpactResult {
   Vec3 impulse;                ///< total contact impulse on sphere 0, m0 (v' - v)
   double dt = 0, duration = 0, max_overlap = 0, max_force = 0;
   std::size_t contact_steps = 0, sliding_steps = 0;
+  std::size_t loaded_steps = 0;  ///< contact steps with f_n > 0 (a dry contact ends at f_n = 0)
   /// Largest f_t . v_t / (|f_t| |v_t|) over the sliding steps (<= 0: friction opposes slip).
   double worst_alignment = -1.0;
+  /// Sliding steps with f_t . v_t > 0 (unloading micro-slip), and those of them in which
+  /// f_n did not fall (must be none: chung_ooi.hpp, FrictionAudit).
+  std::size_t along_slip_steps = 0, along_slip_not_unloading = 0;
   /// Largest | |f_t| - mu f_n | / (mu f_n) over the sliding steps (0: exactly Coulomb).
   double worst_coulomb = 0.0;
   /// Largest (|f_t| - mu f_n) / (mu f_n) over all contact steps (<= 0: never above Coulomb).
   double worst_excess = -1.0;
-  bool audited_direction = false;  ///< the law reports sliding and v_t (else not checked)
   /// With ImpactSpec::trace: time, overlap, f_n and |f_t| of every contact step.
   std::vector<double> trace_time, trace_overlap, trace_fn, trace_ft;
 };
@@ -120,7 +123,10 @@ class FrictionAudit final : public Observer {
       out_.max_force = std::max(out_.max_force, r.f_n);
       const double limit = mu_ * std::max(r.f_n, 0.0);
       const double ft = norm(r.f_t);
-      if (limit > 0) out_.worst_excess = std::max(out_.worst_excess, (ft - limit) / limit);
+      if (limit > 0) {
+        ++out_.loaded_steps;
+        out_.worst_excess = std::max(out_.worst_excess, (ft - limit) / limit);
+      }
       audit_sliding(r, limit, ft);
       if (trace_) {
         out_.trace_time.push_back(sim.system().time);
@@ -132,21 +138,24 @@ class FrictionAudit final : public Observer {
   }
 
  private:
-  template <class Record>
-  void audit_sliding(const Record& r, double limit, double ft) {
-    if constexpr (requires { r.sliding; r.v_t; }) {
-      out_.audited_direction = true;
-      if (!r.sliding || !(limit > 0)) return;
-      ++out_.sliding_steps;
-      out_.worst_coulomb = std::max(out_.worst_coulomb, std::abs(ft - limit) / limit);
-      const double vt = norm(r.v_t);
-      if (ft > 0 && vt > 0)
-        out_.worst_alignment = std::max(out_.worst_alignment, dot(r.f_t, r.v_t) / (ft * vt));
-    } else {
-      // The record does not say whether the contact slid: take |f_t| = mu f_n as sliding.
-      if (!(limit > 0) || ft < limit * (1 - 1e-9)) return;
-      ++out_.sliding_steps;
-      out_.worst_coulomb = std::max(out_.worst_coulomb, std::abs(ft - limit) / limit);
+  /// A sliding contact carries exactly mu f_n. In gross sliding it points against the slip
+  /// v_t the law saw. It may point along v_t only while the friction limit falls faster than
+  /// the tangential spring relaxes (the spring, stretched the other way, releases: the
+  /// slider slips against f_t while the contact points move along it; Mindlin's unloading
+  /// micro-slip), so then f_n must be falling.
+  void audit_sliding(const ContactRecord& r, double limit, double ft) {
+    const double previous_fn = previous_fn_;
+    previous_fn_ = r.f_n;
+    if (!r.sliding || !(limit > 0)) return;
+    ++out_.sliding_steps;
+    out_.worst_coulomb = std::max(out_.worst_coulomb, std::abs(ft - limit) / limit);
+    const double vt = norm(r.v_t);
+    if (!(ft > 0 && vt > 0)) return;
+    const double alignment = dot(r.f_t, r.v_t) / (ft * vt);
+    out_.worst_alignment = std::max(out_.worst_alignment, alignment);
+    if (alignment > 0) {
+      ++out_.along_slip_steps;
+      if (!(r.f_n < previous_fn)) ++out_.along_slip_not_unloading;
     }
   }
   GranularPair* pair_;
@@ -154,6 +163,7 @@ class FrictionAudit final : public Observer {
   double mu_;
   bool trace_;
   ImpactResult& out_;
+  double previous_fn_ = 0.0;  // f_n of the contact at the previous step (one contact)
 };
 
 inline GranularMaterial material_of(const Solid& s, double e, double mu) {
@@ -364,11 +374,10 @@ inline double friction_ratio(const ImpactSpec& spec, const ImpactResult& r) {
 }
 
 /// The smallest parameter in [lo, hi] (bisection, to (hi - lo) 2^-iterations) at which the
-/// impact of make(parameter) slides throughout, J_t >= (1 - tol) mu J_n (the first steps of a
-/// contact stick, whatever the slip). The slip grows with
+/// impact of make(parameter) slides throughout, J_t >= (1 - tol) mu J_n. The slip grows with
 /// the parameter; lo must stick and hi slide.
 template <class Make>
-double sliding_onset(Make make, double lo, double hi, int iterations = 20, double tol = 1e-3) {
+double sliding_onset(Make make, double lo, double hi, int iterations = 20, double tol = 1e-6) {
   for (int k = 0; k < iterations; ++k) {
     const double mid = 0.5 * (lo + hi);
     const ImpactSpec spec = make(mid);

@@ -23,18 +23,25 @@ namespace {
 
 constexpr double kPi = std::numbers::pi;
 
-/// The step-by-step friction audit of one impact.
-void expect_coulomb(const ImpactResult& r, const std::string& what) {
+/// The step-by-step friction audit of one impact: never above mu f_n; sliding, exactly
+/// mu f_n; along the contact points' slip v_t only while f_n falls (the tangential spring
+/// releasing, FrictionAudit), and never so when the rigid-body contact slides throughout
+/// (`gross`).
+void expect_coulomb(const ImpactResult& r, bool gross, const std::string& what) {
   SCOPED_TRACE(what);
   EXPECT_GT(r.contact_steps, 100u);
-  // Never above the Coulomb limit (to round-off).
   EXPECT_LE(r.worst_excess, 1e-9);
   if (r.sliding_steps > 0) {
-    // Sliding: exactly mu f_n, and against the slip.
     EXPECT_LE(r.worst_coulomb, 1e-9);
-    EXPECT_TRUE(r.audited_direction) << "the contact records carry no sliding flag / v_t";
+  }
+  EXPECT_EQ(r.along_slip_not_unloading, 0u);
+  if (gross) {
+    EXPECT_GE(r.sliding_steps + 2, r.loaded_steps);  // all but the first step or two
     EXPECT_LE(r.worst_alignment, 0.0);
   }
+  fmt::print("  audit: {} contact steps, {} with f_n > 0, {} sliding, {} of them with f_t along "
+             "v_t (unloading)\n",
+             r.contact_steps, r.loaded_steps, r.sliding_steps, r.along_slip_steps);
 }
 
 /// Tangential and normal impulse of sphere 0.
@@ -92,16 +99,20 @@ TEST(ChungOoi, Test2SphereOnPlaneElasticNormalImpactIsHertz) {
 }
 
 // Test 3: normal impacts on the plane with restitution 0.2-1.0 (R = 2.5 mm, 3.9 m/s; Al
-// oxide and cast iron): the rebound speed is e times the impact speed.
+// oxide and cast iron): the rebound speed is e times the impact speed, for dry contacts (the
+// default: the normal force never pulls) and for damping that may pull at the end.
 TEST(ChungOoi, Test3RestitutionIsReproduced) {
-  for (const Solid& s : {al_oxide, cast_iron})
-    for (const double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
-      const ImpactSpec spec = sphere_on_plane(s, 0.0025, 3.9, 0, 0, e, 0.0);
-      const ImpactResult r = run_impact(spec);
-      const double measured = r.v[0].z / 3.9;
-      fmt::print("test 3 {} e = {}: measured {:.5f}\n", s.name, e, measured);
-      EXPECT_NEAR(measured, e, 0.01 * e) << s.name;
-    }
+  for (const bool dry : {true, false})
+    for (const Solid& s : {al_oxide, cast_iron})
+      for (const double e : {0.2, 0.4, 0.6, 0.8, 1.0}) {
+        ImpactSpec spec = sphere_on_plane(s, 0.0025, 3.9, 0, 0, e, 0.0);
+        spec.settings.limit_damping = dry;
+        const ImpactResult r = run_impact(spec);
+        const double measured = r.v[0].z / 3.9;
+        fmt::print("test 3 {} e = {}{}: measured {:.5f}\n", s.name, e, dry ? "" : " (attracting)",
+                   measured);
+        EXPECT_NEAR(measured, e, 2e-3 * e) << s.name << (dry ? "" : " attracting");
+      }
 }
 
 // Test 4: oblique impacts on the plane at 3.9 m/s from 5 to 85 degrees (Al oxide, R = 2.5 mm,
@@ -126,7 +137,7 @@ TEST(ChungOoi, Test4ObliqueImpactAtConstantSpeed) {
                "J_t/(mu J_n) {:.5f}, e_n {:.5f}\n",
                deg, r.v[0].x / vt, rb.v[0].x / vt, r.omega[0].y, rb.omega[0].y,
                j.jt / (spec.mu * j.jn), r.v[0].z / -spec.spheres[0].v.z);
-    expect_coulomb(r, fmt::format("test 4 at {} deg", deg));
+    expect_coulomb(r, deg >= 45.0, fmt::format("test 4 at {} deg", deg));
     if (deg >= 45.0) {
       ASSERT_TRUE(rb.sliding);
       EXPECT_NEAR(j.jt / j.jn, spec.mu, 1e-3 * spec.mu);
@@ -144,12 +155,14 @@ TEST(ChungOoi, Test4ObliqueImpactAtConstantSpeed) {
   }
   const ImpactSpec ref = make(45);
   const double vn = approach_speed(ref);
-  const double onset = std::tan(sliding_onset(make, 10.0, 45.0, 14) * kPi / 180.0);
+  // Within 0.1% of mu J_n: the last steps of a damped dry contact stick (f_n falls to 0 at a
+  // finite overlap), with an impulse below 1e-3 mu J_n up to near the rigid threshold.
+  const double onset = std::tan(sliding_onset(make, 10.0, 45.0, 14, 1e-3) * kPi / 180.0);
   fmt::print("test 4: sliding throughout from tan(theta) = {:.4f} (rigid {:.4f}, Mindlin "
              "estimate {:.4f})\n",
              onset, rigid_sliding_threshold(ref) / vn, mindlin_sliding_threshold(ref) / vn);
-  EXPECT_NEAR(onset, mindlin_sliding_threshold(ref) / vn, 0.05 * onset);
-  EXPECT_LT(onset, rigid_sliding_threshold(ref) / vn);
+  EXPECT_NEAR(onset, mindlin_sliding_threshold(ref) / vn, 0.02 * onset);
+  EXPECT_LT(onset, 0.95 * rigid_sliding_threshold(ref) / vn);
 }
 
 // Test 5: oblique impacts at constant normal velocity 5 m/s and tangential velocity
@@ -169,21 +182,25 @@ TEST(ChungOoi, Test5ObliqueImpactAtConstantNormalVelocity) {
                  "{:.5f} ({:.5f}), J_t/(mu J_n) {:.5f}\n",
                  s.name, psi, slip / 1.5, slip_rb / 1.5, 1e-5 * r.omega[0].y / 1.5,
                  1e-5 * rb.omega[0].y / 1.5, j.jt / (0.3 * j.jn));
-      expect_coulomb(r, fmt::format("test 5 {} psi {}", s.name, psi));
+      expect_coulomb(r, psi > 7, fmt::format("test 5 {} psi {}", s.name, psi));
       if (psi > 7) {
-        EXPECT_NEAR(j.jt / j.jn, 0.3, 1e-3 * 0.3);
-        EXPECT_NEAR(slip / 1.5, slip_rb / 1.5, 0.01);
-        EXPECT_NEAR(r.omega[0].y, rb.omega[0].y, 5e-3 * std::abs(rb.omega[0].y));
+        EXPECT_NEAR(j.jt / j.jn, 0.3, 1e-4 * 0.3);
+        // v_t' = v_t - mu (1 + e) v_n exactly (J_t = mu J_n); the spin is smaller by the
+        // lever arm R - delta/2 (delta_max / R = 0.4% for steel, 4% for polyethylene here).
+        EXPECT_NEAR(r.v[0].x, rb.v[0].x, 1e-4 * 1.5);
+        const double arm = 0.5 * r.max_overlap / 1e-5;
+        EXPECT_NEAR(r.omega[0].y, rb.omega[0].y, (arm + 1e-3) * std::abs(rb.omega[0].y));
+        EXPECT_LT(std::abs(r.omega[0].y), std::abs(rb.omega[0].y));
       } else {
         EXPECT_LT(j.jt / j.jn, 0.9 * 0.3);
       }
     }
     const ImpactSpec ref = make(1.0);
-    const double onset = sliding_onset(make, 2.0, 9.0, 14);
+    const double onset = sliding_onset(make, 2.0, 9.0, 14);  // to 1e-6: e = 1, no damping
     fmt::print("test 5 {}: sliding throughout from psi = {:.4f} (rigid {:.4f}, Mindlin "
                "estimate {:.4f})\n",
                s.name, onset, rigid_sliding_threshold(ref) / 1.5, mindlin_sliding_threshold(ref) / 1.5);
-    EXPECT_NEAR(onset, mindlin_sliding_threshold(ref) / 1.5, 0.05 * onset);
+    EXPECT_NEAR(onset, mindlin_sliding_threshold(ref) / 1.5, 0.02 * onset);
   }
 }
 
@@ -204,7 +221,7 @@ TEST(ChungOoi, Test6SpinningSphereOnPlane) {
                  "J_t/(mu J_n) {:.5f}, e {:.5f}\n",
                  s.name, w, r.v[0].x, rb.v[0].x, r.omega[0].y, rb.omega[0].y,
                  j.jt / (0.4 * j.jn), r.v[0].z / 0.2);
-      expect_coulomb(r, fmt::format("test 6 {} omega0 {}", s.name, w));
+      expect_coulomb(r, w > 4.2, fmt::format("test 6 {} omega0 {}", s.name, w));
       if (w > 4.2) {
         EXPECT_NEAR(j.jt / j.jn, 0.4, 5e-3 * 0.4);
         EXPECT_NEAR(r.v[0].x, 0.12, 5e-3 * 0.12);
@@ -219,7 +236,10 @@ TEST(ChungOoi, Test6SpinningSphereOnPlane) {
                "Mindlin estimate {:.4f})\n",
                s.name, onset, rigid_sliding_threshold(make(1)) / 0.1,
                mindlin_sliding_threshold(make(1)) / 0.1);
-    EXPECT_NEAR(onset, mindlin_sliding_threshold(make(1)) / 0.1, 0.05 * onset);
+    // The elastic estimate bounds the shift; with the damping of e = 0.5 the dry contact's
+    // last steps stick and the strict onset stays near the rigid threshold.
+    EXPECT_GT(onset, mindlin_sliding_threshold(make(1)) / 0.1);
+    EXPECT_LT(onset, rigid_sliding_threshold(make(1)) / 0.1);
   }
 }
 
@@ -240,7 +260,7 @@ TEST(ChungOoi, Test7TwoSpinningSpheres) {
                "{:.5f} / {:.5f} ({:.5f}), J_t/(mu J_n) {:.5f}\n",
                s.name, w, r.v[0].y, r.v[1].y, rb.v[0].y, r.omega[0].z, r.omega[1].z,
                rb.omega[0].z, j.jt / (0.4 * j.jn));
-    expect_coulomb(r, fmt::format("test 7 {} parallel", s.name));
+    expect_coulomb(r, true, fmt::format("test 7 {} parallel", s.name));
     ASSERT_TRUE(rb.sliding);
     EXPECT_NEAR(j.jt / j.jn, 0.4, 5e-3 * 0.4);
     EXPECT_NEAR(r.v[0].y, -0.12, 5e-3 * 0.12);
@@ -275,7 +295,7 @@ TEST(ChungOoi, Test8SpheresOfDifferentSizes) {
                  "v1_y' {:.3e} ({:.3e}), omega1' {:.4e} ({:.4e}), J_t/(mu J_n) {:.5f}\n",
                  s.name, w, r.v[0].y, rb.v[0].y, r.omega[0].z, rb.omega[0].z, r.v[1].y,
                  rb.v[1].y, r.omega[1].z, rb.omega[1].z, j.jt / (0.4 * j.jn));
-      expect_coulomb(r, fmt::format("test 8 {} omega0 {}", s.name, w));
+      expect_coulomb(r, rb.sliding, fmt::format("test 8 {} omega0 {}", s.name, w));
       // Momentum and angular momentum about the contact point are exchanged exactly.
       const double m0 = spec.spheres[0].mass(), m1 = spec.spheres[1].mass();
       EXPECT_NEAR(m0 * r.v[0].y + m1 * r.v[1].y, 0.0, 1e-12 * m0);

@@ -58,16 +58,19 @@ void normal_impacts(const std::filesystem::path& dir) {
   }
 }
 
-/// Test 3: the restitution measured against the one asked for.
+/// Test 3: the restitution measured against the one asked for, for dry contacts (the
+/// default) and for damping that may pull.
 void restitution(const std::filesystem::path& dir) {
   auto out = fmt::output_file((dir / "test3_restitution.csv").string());
-  out.print("material,e_input,e_measured\n");
+  out.print("material,e_input,e_measured,e_measured_attracting\n");
   for (const Solid& s : {al_oxide, cast_iron})
     for (int k = 1; k <= 20; ++k) {
       const double e = 0.05 * k;
-      const ImpactSpec spec = sphere_on_plane(s, 0.0025, 3.9, 0, 0, e, 0.0);
-      const ImpactResult r = run_impact(spec);
-      out.print("{},{:.4f},{:.8g}\n", s.name, e, r.v[0].z / 3.9);
+      ImpactSpec spec = sphere_on_plane(s, 0.0025, 3.9, 0, 0, e, 0.0);
+      const double dry = run_impact(spec).v[0].z / 3.9;
+      spec.settings.limit_damping = false;
+      const double attracting = run_impact(spec).v[0].z / 3.9;
+      out.print("{},{:.4f},{:.8g},{:.8g}\n", s.name, e, dry, attracting);
     }
 }
 
@@ -106,12 +109,13 @@ void oblique_angles(const std::filesystem::path& dir, fmt::ostream& thresholds) 
     for (int deg = 1; deg <= 89; deg += 2) oblique_row(out, fmt::format("{},{}", s.name, deg), make(deg));
     const ImpactSpec ref = make(45);
     const double vn = approach_speed(ref);
-    const double onset = sliding_onset(make, 1.0, 60.0);
+    const double onset = sliding_onset(make, 1.0, 60.0, 20, 1e-3);
     const double a = onset * kPi / 180.0;
     // Thresholds as tan(angle) = v_t / v_n.
-    thresholds.print("4,{},tan_angle,{:.6f},{:.6f},{:.6f}\n", s.name,
+    const double strict = std::tan(sliding_onset(make, 1.0, 60.0) * kPi / 180.0);
+    thresholds.print("4,{},tan_angle,{:.6f},{:.6f},{:.6f},{:.6f}\n", s.name,
                      rigid_sliding_threshold(ref) / vn, mindlin_sliding_threshold(ref) / vn,
-                     std::tan(a));
+                     std::tan(a), strict);
   }
 }
 
@@ -124,8 +128,9 @@ void oblique_tangential(const std::filesystem::path& dir, fmt::ostream& threshol
     for (int k = 1; k <= 70; ++k) oblique_row(out, fmt::format("{},{:.2f}", s.name, 0.2 * k), make(0.2 * k));
     const ImpactSpec ref = make(1.0);
     const double scale = 0.3 * 5.0;
-    thresholds.print("5,{},psi,{:.6f},{:.6f},{:.6f}\n", s.name, rigid_sliding_threshold(ref) / scale,
-                     mindlin_sliding_threshold(ref) / scale, sliding_onset(make, 1.0, 10.0));
+    thresholds.print("5,{},psi,{:.6f},{:.6f},{:.6f},{:.6f}\n", s.name,
+                     rigid_sliding_threshold(ref) / scale, mindlin_sliding_threshold(ref) / scale,
+                     sliding_onset(make, 1.0, 10.0, 20, 1e-3), sliding_onset(make, 1.0, 10.0));
   }
 }
 
@@ -142,8 +147,9 @@ void spinning_on_plane(const std::filesystem::path& dir, fmt::ostream& threshold
       oblique_row(out, fmt::format("{},{:.5f}", s.name, w), make(w));
     }
     const ImpactSpec ref = make(1.0);
-    thresholds.print("6,{},omega0,{:.6f},{:.6f},{:.6f}\n", s.name, rigid_sliding_threshold(ref) / 0.1,
-                     mindlin_sliding_threshold(ref) / 0.1, sliding_onset(make, 0.5, 10.0));
+    thresholds.print("6,{},omega0,{:.6f},{:.6f},{:.6f},{:.6f}\n", s.name,
+                     rigid_sliding_threshold(ref) / 0.1, mindlin_sliding_threshold(ref) / 0.1,
+                     sliding_onset(make, 0.5, 10.0, 20, 1e-3), sliding_onset(make, 0.5, 10.0));
   }
 }
 
@@ -182,9 +188,10 @@ void two_sphere_spins(const std::filesystem::path& dir, fmt::ostream& thresholds
     // Threshold in omega_0: the slip is (R0 + R1 or R0) omega_0.
     const ImpactSpec ref = make(1.0);
     const double per_omega = c.test == 7 ? 0.2 : 0.1;
-    thresholds.print("{},{},omega0,{:.6f},{:.6f},{:.6f}\n", c.test, c.solid.name,
+    thresholds.print("{},{},omega0,{:.6f},{:.6f},{:.6f},{:.6f}\n", c.test, c.solid.name,
                      rigid_sliding_threshold(ref) / per_omega,
-                     mindlin_sliding_threshold(ref) / per_omega, sliding_onset(make, 0.5, 10.0));
+                     mindlin_sliding_threshold(ref) / per_omega,
+                     sliding_onset(make, 0.5, 10.0, 20, 1e-3), sliding_onset(make, 0.5, 10.0));
   }
 }
 
@@ -201,7 +208,8 @@ int main(int argc, char** argv) {
     normal_impacts(dir);
     restitution(dir);
     auto thresholds = fmt::output_file((dir / "thresholds.csv").string());
-    thresholds.print("test,material,measure,rigid,mindlin_estimate,measured\n");
+    // measured: onset of J_t >= (1 - 1e-3) mu J_n; measured_strict: of J_t >= (1 - 1e-6) mu J_n.
+    thresholds.print("test,material,measure,rigid,mindlin_estimate,measured,measured_strict\n");
     oblique_angles(dir, thresholds);
     oblique_tangential(dir, thresholds);
     spinning_on_plane(dir, thresholds);

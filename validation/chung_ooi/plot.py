@@ -31,15 +31,18 @@ def column(data, key, **where):
 def thresholds(data, test, material):
     for r in data:
         if r["test"] == str(test) and r["material"] == material:
-            return {k: float(r[k]) for k in ("rigid", "mindlin_estimate", "measured")}
+            return {k: float(r[k]) for k in ("rigid", "mindlin_estimate", "measured",
+                                             "measured_strict")}
     raise KeyError((test, material))
 
 
 def mark_thresholds(ax, th, scale=1.0, label=True):
     ax.axvline(th["rigid"] * scale, color="0.5", ls=":", lw=1,
                label="rigid-body sliding threshold" if label else None)
+    ax.axvline(th["mindlin_estimate"] * scale, color="C2", ls="-.", lw=1,
+               label="Mindlin estimate (elastic)" if label else None)
     ax.axvline(th["measured"] * scale, color="C3", ls="--", lw=1,
-               label="measured onset of sliding (Mindlin)" if label else None)
+               label="measured: J_t > 0.999 mu J_n from" if label else None)
 
 
 def fig_hertz(csv_dir, out):
@@ -71,7 +74,10 @@ def fig_restitution(csv_dir, out):
     fig, ax = plt.subplots(figsize=(5, 4))
     for k, m in enumerate(("al_oxide", "cast_iron")):
         ax.plot(column(data, "e_input", material=m), column(data, "e_measured", material=m),
-                "o" if k == 0 else "x", color=f"C{k}", label=f"{m} (mesopart)")
+                "o" if k == 0 else "x", color=f"C{k}", label=f"{m}, dry contact (default)")
+        ax.plot(column(data, "e_input", material=m),
+                column(data, "e_measured_attracting", material=m), "s" if k == 0 else "+",
+                mfc="none", color=f"C{k + 2}", label=f"{m}, damping may pull")
     ax.plot([0, 1], [0, 1], "k-", lw=0.8, label="e measured = e input")
     ax.set_xlabel("restitution coefficient asked for")
     ax.set_ylabel("restitution coefficient measured")
