@@ -32,7 +32,9 @@
 // unloading d delta/dt < 0: the contact still slides with a slightly reversed rigid-body
 // slip, down to u = -mu e v_n 2/(3 kappa) at separation. So a compliant contact slides
 // throughout from |u0| >= mu v_n (3.5 (1 + e) - 2 e / (3 kappa)) on, below the rigid-body
-// threshold by mu e v_n 2/(3 kappa) (quasi-static and without damping: an estimate).
+// threshold by mu e v_n 2/(3 kappa) (quasi-static and without damping: an estimate). Measured
+// (docs/validation.md): as estimated for e = 1; a damped dry contact, whose force ends at a
+// finite overlap, sticks in its last steps, which keeps the strict onset near the rigid one.
 #pragma once
 #include <algorithm>
 #include <cmath>
