@@ -31,9 +31,12 @@
 //   Stick, |f*| <= mu_s f_n: f_t = f*, xi = xi*.
 //   Slide, |f*| >  mu_s f_n: f_t = mu_k f_n f*/|f*| and xi = -f_t / k_t: the spring alone
 //   carries the friction force and the dashpot is off while the contact slides. So in gross
-//   sliding |f_t| = mu_k f_n exactly and f_t opposes the slip at every step (the stored
-//   elongation points along the slip; LAMMPS and LIGGGHTS store -(f_t + gamma_t v_t)/k_t
-//   instead, which at large slip points against it and lets friction push along the slip).
+//   sliding |f_t| = mu_k f_n exactly and f_t opposes v_t at every step (the stored elongation
+//   points along the slip; LAMMPS and LIGGGHTS store -(f_t + gamma_t v_t)/k_t instead, which
+//   at large slip points against it and lets friction push along the slip). In general f_t
+//   opposes the slider's own displacement (xi* - xi): while the normal force falls, a loaded
+//   spring may let go faster than the contact points move back, and then f_t can point along
+//   v_t for a few steps (Mindlin's unloading micro-slip).
 #pragma once
 #include <algorithm>
 #include <cmath>
