@@ -1,11 +1,14 @@
 #include "mesopart/io/atomic_file.hpp"
 
 #include <fcntl.h>
+#include <signal.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <utility>
 
 #include <fmt/format.h>
@@ -15,6 +18,8 @@
 namespace mesopart {
 
 namespace {
+
+constexpr std::string_view kTempInfix = ".tmp.";
 
 std::string errno_text(int error_number) {
   return std::strerror(error_number);
@@ -57,7 +62,7 @@ std::string directory_of(const std::string& path) {
 }  // namespace
 
 void write_file_atomically(const std::string& path, std::string_view bytes) {
-  const std::string temp_path = fmt::format("{}.tmp.{}", path, static_cast<long>(::getpid()));
+  const std::string temp_path = temp_path_for(path, static_cast<long>(::getpid()));
   const int fd = ::open(temp_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0)
     throw Error(fmt::format("cannot create temp file '{}': {}", temp_path, errno_text(errno)), path,
@@ -90,6 +95,72 @@ void write_file_atomically(const std::string& path, std::string_view bytes) {
     ::fsync(dir_fd);
     ::close(dir_fd);
   }
+}
+
+namespace {
+
+bool all_digits(std::string_view s) {
+  return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
+
+/// `name` is `pattern` with each "{step}" / "{sample}" in it replaced by a number.
+bool matches_pattern(std::string_view name, std::string_view pattern) {
+  std::size_t at = std::string_view::npos, key_size = 0;
+  for (const std::string_view key : {std::string_view("{step}"), std::string_view("{sample}")})
+    if (const auto k = pattern.find(key); k < at) {
+      at = k;
+      key_size = key.size();
+    }
+  if (at == std::string_view::npos) return name == pattern;
+  const std::string_view prefix = pattern.substr(0, at), rest = pattern.substr(at + key_size);
+  if (!name.starts_with(prefix)) return false;
+  // The number is one digit or more, up to where the rest of the pattern matches.
+  for (std::size_t end = prefix.size() + 1; end <= name.size(); ++end) {
+    if (!all_digits(name.substr(prefix.size(), end - prefix.size()))) break;
+    if (matches_pattern(name.substr(end), rest)) return true;
+  }
+  return false;
+}
+
+/// Whether process `pid` exists (kill with signal 0 sends nothing; EPERM: it exists, not ours).
+bool process_alive(long pid) {
+  if (pid <= 0) return false;
+  return ::kill(static_cast<pid_t>(pid), 0) == 0 || errno == EPERM;
+}
+
+}  // namespace
+
+std::string temp_path_for(const std::string& path, long pid) {
+  return fmt::format("{}{}{}", path, kTempInfix, pid);
+}
+
+std::vector<StaleTempFile> remove_stale_temp_files(const std::string& target) {
+  const std::string dir = directory_of(target);
+  const auto slash = target.find_last_of('/');
+  const std::string pattern = slash == std::string::npos ? target : target.substr(slash + 1);
+  std::vector<StaleTempFile> removed;
+  std::error_code ec;
+  std::filesystem::directory_iterator it(dir, ec);
+  if (ec) return removed;  // no directory yet: nothing was left in it
+  const long self = static_cast<long>(::getpid());
+  for (const auto& entry : it) {
+    const std::string name = entry.path().filename().string();
+    const auto infix = name.rfind(kTempInfix);
+    if (infix == std::string::npos) continue;
+    const std::string_view pid_text = std::string_view(name).substr(infix + kTempInfix.size());
+    if (!all_digits(pid_text) || pid_text.size() > 9) continue;
+    if (!matches_pattern(std::string_view(name).substr(0, infix), pattern)) continue;
+    const long pid = std::stol(std::string(pid_text));
+    // Our own pid is stale too: this process has written nothing yet, so the file is from an
+    // earlier process that had the same pid (pids repeat, in containers often exactly).
+    if (pid != self && process_alive(pid)) continue;
+    std::error_code remove_error;
+    if (std::filesystem::remove(entry.path(), remove_error))
+      removed.push_back({entry.path().string(), pid});
+  }
+  std::sort(removed.begin(), removed.end(),
+            [](const StaleTempFile& a, const StaleTempFile& b) { return a.path < b.path; });
+  return removed;
 }
 
 }  // namespace mesopart

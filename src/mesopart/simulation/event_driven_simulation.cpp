@@ -3,8 +3,6 @@
 #include <fmt/format.h>
 
 #include <cmath>
-#include <filesystem>
-#include <fstream>
 
 #include "mesopart/analysis/orientational_order.hpp"
 #include "mesopart/core/bytes.hpp"
@@ -12,6 +10,7 @@
 #include "mesopart/io/atomic_file.hpp"
 #include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/io/extxyz.hpp"
+#include "mesopart/io/output_file.hpp"
 
 namespace mesopart {
 
@@ -140,26 +139,6 @@ namespace {
 constexpr std::uint32_t kLayoutVersion = 1;
 constexpr const char* kResumeHint = "resume with the input file that wrote the checkpoint";
 
-/// The size of an output file written so far (flushed first).
-std::uint64_t written_bytes(std::ofstream& out, const std::string& path) {
-  out.flush();
-  if (!out) throw Error(fmt::format("writing '{}' failed", path), "output");
-  return static_cast<std::uint64_t>(std::filesystem::file_size(path));
-}
-
-/// Cuts the output file `path` back to the `bytes` it had at the checkpoint `source`.
-void truncate_output(const std::string& path, std::uint64_t bytes, const std::string& source) {
-  std::error_code ec;
-  const auto size = std::filesystem::file_size(path, ec);
-  if (ec || size < bytes)
-    throw Error(fmt::format("'{}' {} but had {} bytes when the checkpoint was written", path,
-                            ec ? "cannot be read" : fmt::format("has {} bytes", size), bytes),
-                source,
-                "resume into the output directory of the run that wrote the checkpoint, with "
-                "its files as they were");
-  std::filesystem::resize_file(path, bytes);
-}
-
 }  // namespace
 
 std::uint64_t EventDrivenSimulation::sample_count(const EventDrivenSchedule& schedule) {
@@ -256,6 +235,7 @@ EventDrivenSample EventDrivenSimulation::run(
         "event_driven");
   diffusion_.reset();
   checkpoints_.clear();
+  stopped_at_.reset();
   const std::uint64_t samples = sample_count(schedule);
   const bool thermo_on = !schedule.thermo_path.empty();
   const bool trajectory_on = schedule.trajectory_every > 0 && !schedule.trajectory_path.empty();
@@ -286,22 +266,17 @@ EventDrivenSample EventDrivenSimulation::run(
     reset_statistics();
   }
 
-  std::ofstream thermo;
+  // The same files as the step-based writers': flushed to the disk at every checkpoint, which
+  // records their lengths, and on a resume cut back to those before the first append.
+  OutputFile thermo, trajectory;
   if (thermo_on) {
-    if (resume) truncate_output(schedule.thermo_path, resume->thermo_bytes, resume->source);
-    thermo.open(schedule.thermo_path, resume ? std::ios::out | std::ios::app : std::ios::out);
-    if (!thermo)
-      throw Error(fmt::format("cannot open '{}' for writing", schedule.thermo_path), "output",
-                  "check that the directory exists and is writable");
-    if (!resume) thermo << event_driven_thermo_header() << '\n';
+    thermo = open_output(schedule.thermo_path, resume.has_value(),
+                         event_driven_thermo_header() + '\n');
+    if (resume) thermo.resume_at(resume->thermo_bytes, resume->source);
   }
-  std::ofstream trajectory;
   if (trajectory_on) {
-    if (resume) truncate_output(schedule.trajectory_path, resume->trajectory_bytes, resume->source);
-    trajectory.open(schedule.trajectory_path,
-                    resume ? std::ios::out | std::ios::app : std::ios::out);
-    if (!trajectory)
-      throw Error(fmt::format("cannot open '{}' for writing", schedule.trajectory_path), "output");
+    trajectory = open_output(schedule.trajectory_path, resume.has_value());
+    if (resume) trajectory.resume_at(resume->trajectory_bytes, resume->source);
   }
   // Spheres: per species pair (a binary mixture's "small" and "large"); cubes: one kind.
   std::vector<std::string> species_names{"cube"};
@@ -340,8 +315,7 @@ EventDrivenSample EventDrivenSimulation::run(
     if (rdf && k % schedule.rdf_every == 0) rdf->add_frame(box(), wrapped_centres(), species);
     if (msd && k % schedule.msd_every == 0)
       msd->add_frame(time() - start, ids, unwrapped_centres());
-    if (trajectory.is_open() && k % schedule.trajectory_every == 0)
-      write_extxyz_frame(trajectory, frame());
+    if (trajectory && k % schedule.trajectory_every == 0) write_extxyz_frame(*trajectory, frame());
   };
   EventDrivenSample last;
   // The whole run's position after sample k, written atomically. The engine's state is saved
@@ -363,9 +337,9 @@ EventDrivenSample EventDrivenSimulation::run(
     w.put<std::uint64_t>(schedule.trajectory_every);
     w.put(last);
     w.put<std::uint8_t>(thermo_on ? 1 : 0);
-    w.put<std::uint64_t>(thermo_on ? written_bytes(thermo, schedule.thermo_path) : 0);
+    w.put<std::uint64_t>(thermo.sync());
     w.put<std::uint8_t>(trajectory_on ? 1 : 0);
-    w.put<std::uint64_t>(trajectory_on ? written_bytes(trajectory, schedule.trajectory_path) : 0);
+    w.put<std::uint64_t>(trajectory.sync());
     ByteWriter sub;
     if (rdf) rdf->save_state(sub);
     w.put<std::uint8_t>(rdf ? 1 : 0);
@@ -391,8 +365,8 @@ EventDrivenSample EventDrivenSimulation::run(
     run_until(start + static_cast<double>(k) * schedule.sample_every);
     last = sample();
     reset_statistics();
-    if (thermo.is_open())
-      thermo << fmt::format(
+    if (thermo)
+      *thermo << fmt::format(
           "{:.10g},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
           "{:.10g}\n",
           last.time, last.collisions, last.temperature, last.translational_temperature,
@@ -409,10 +383,20 @@ EventDrivenSample EventDrivenSimulation::run(
     if (k % kOverlapCheckEvery == 0 || checkpoint_due) check_no_overlaps();
     if (checkpoint_due) write_checkpoint_at(k);
     if (progress) progress(k, samples);
+    if (stop_check_ && k < samples && stop_check_()) {
+      // Stopped (SIGINT/SIGTERM): a checkpoint of this sample, unless one was just written,
+      // and the analysis files as at the end, so the outputs stop consistently here.
+      if (!checkpoint_due && !schedule.checkpoint_path.empty()) {
+        check_no_overlaps();
+        write_checkpoint_at(k);
+      }
+      stopped_at_ = k;
+      break;
+    }
   }
   check_no_overlaps();
-  if (thermo.is_open()) thermo.flush();
-  if (trajectory.is_open()) trajectory.flush();
+  thermo.flush();
+  trajectory.flush();
 
   // Distances in units of the body length; with several species the partial g_AB (every
   // A <= B) and n_AB (B around an A) follow the totals.

@@ -90,6 +90,13 @@ class EventDrivenSimulation {
   /// sample (done counts from the start of the whole run). Returns the last sample.
   EventDrivenSample run(const EventDrivenSchedule& schedule,
                         const std::function<void(std::uint64_t, std::uint64_t)>& progress = {});
+  /// Polled after every sample: when it returns true, run() stops after that sample, writes a
+  /// checkpoint of it (to the schedule's checkpoint_path, when there is one) and its analysis
+  /// files as at the end, and stopped_at() tells the sample. The CLI's SIGINT/SIGTERM handler
+  /// feeds it.
+  void set_stop_check(std::function<bool()> check) { stop_check_ = std::move(check); }
+  /// The sample the last run() stopped after on the stop check (none: it ran to its end).
+  std::optional<std::uint64_t> stopped_at() const { return stopped_at_; }
 
   /// The Einstein fit of the last run() with an msd_fit window, if it could be made.
   const std::optional<DiffusionFit>& diffusion() const { return diffusion_; }
@@ -138,6 +145,8 @@ class EventDrivenSimulation {
   std::optional<DiffusionFit> diffusion_;
   std::optional<ResumePoint> resume_;
   std::vector<std::string> checkpoints_;
+  std::function<bool()> stop_check_;
+  std::optional<std::uint64_t> stopped_at_;
 };
 
 /// The header of the event-driven thermo CSV.

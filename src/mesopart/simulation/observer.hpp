@@ -3,12 +3,14 @@
 #pragma once
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "mesopart/core/bytes.hpp"
 
 namespace mesopart {
 
 class Simulation;
+class OutputFile;
 
 class Observer {
  public:
@@ -29,6 +31,12 @@ class Observer {
   virtual void finish(const Simulation&) {}
   virtual void save_state(ByteWriter&) const {}
   virtual void load_state(ByteReader&) {}
+  /// The files it appends to as the run goes. Every checkpoint puts them on the disk and
+  /// records their lengths; a resume cuts them back to those (simulation/output_lengths).
+  virtual std::vector<OutputFile*> appended_files() { return {}; }
+  /// The files it rewrites whole through io/atomic_file (a pattern may hold "{step}"): a new
+  /// run removes the temp files a killed rewrite of them left behind.
+  virtual std::vector<std::string> replaced_files() const { return {}; }
 
  private:
   std::uint64_t every_;

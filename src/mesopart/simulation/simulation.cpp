@@ -11,6 +11,7 @@
 #include "mesopart/io/system_state.hpp"
 #include "mesopart/particles/kinetic.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
+#include "mesopart/simulation/output_lengths.hpp"
 
 namespace mesopart {
 
@@ -255,10 +256,11 @@ ForceTally Simulation::compute_forces(const ForceFlags& flags) {
   return tally;
 }
 
-void Simulation::run(std::uint64_t steps, bool observe_start) {
+std::uint64_t Simulation::run(std::uint64_t steps, bool observe_start) {
   using clock = std::chrono::steady_clock;
   // Set-up errors (bad configuration) propagate as they are: there is no run state to save.
   if (!ready_) setup();
+  std::uint64_t done = steps;
   try {
     for (const auto& o : observers_) o->begin(*this);
     if (observe_start)
@@ -280,6 +282,10 @@ void Simulation::run(std::uint64_t steps, bool observe_start) {
       for (const auto& o : observers_)
         if (o->due(system_.step)) o->observe(*this);
       if (progress_) progress_(k, steps);
+      if (stop_check_ && k < steps && stop_check_()) {
+        done = k;
+        break;
+      }
     }
     for (const auto& o : observers_) o->finish(*this);
   } catch (const Error&) {
@@ -287,6 +293,7 @@ void Simulation::run(std::uint64_t steps, bool observe_start) {
     if (on_failure_) on_failure_(*this);
     throw;
   }
+  return done;
 }
 
 ThermoSample Simulation::thermo() const {
@@ -341,6 +348,9 @@ std::vector<unsigned char> Simulation::save_state() const {
     w.put_string(o->name());
     o->save_state(w);
   }
+  // Through the const observers_ the observers themselves are not const: syncing their files
+  // changes what is on the disk, not the state saved above.
+  save_output_lengths(w, observers_);
   return std::move(w.bytes());
 }
 
@@ -383,6 +393,7 @@ void Simulation::load_state(const std::vector<unsigned char>& bytes) {
                   "resume with the same input file that wrote the checkpoint");
     o->load_state(r);
   }
+  load_output_lengths(r, observers_, "checkpoint");
   if (!r.at_end()) throw Error("checkpoint has trailing data", "checkpoint");
   resumed_ = true;
   ready_ = false;

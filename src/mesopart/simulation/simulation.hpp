@@ -72,8 +72,12 @@ class Simulation {
   /// setup() has run since the last change of interactions.
   bool is_set_up() const { return ready_; }
   /// Runs `steps` steps, calling due observers after each step (and at the start step
-  /// unless `observe_start` is false, as on a resume).
-  void run(std::uint64_t steps, bool observe_start = true);
+  /// unless `observe_start` is false, as on a resume). Returns the steps done: fewer when the
+  /// stop check asked to stop.
+  std::uint64_t run(std::uint64_t steps, bool observe_start = true);
+  /// Polled after every step (after its observers): when it returns true, run() ends there as
+  /// at its last step (observers finish). The CLI's SIGINT/SIGTERM handler feeds it.
+  void set_stop_check(std::function<bool()> check) { stop_check_ = std::move(check); }
   /// Called when a run stops on an error, before the error propagates (the CLI writes a
   /// last checkpoint here).
   void set_failure_handler(std::function<void(const Simulation&)> handler) {
@@ -93,9 +97,12 @@ class Simulation {
   const ForceFlags& last_flags() const { return tally_flags_; }
   double particle_steps_per_second() const { return rate_; }
 
-  /// Full state for a checkpoint (system, integrator, interactions, list, observers).
+  /// Full state for a checkpoint (system, integrator, interactions, list, observers), then the
+  /// lengths of the observers' output files, which it first puts on the disk (the only thing
+  /// it changes, and no simulation state: simulation/output_lengths).
   std::vector<unsigned char> save_state() const;
-  /// Restores a state written by save_state into this (identically configured) Simulation.
+  /// Restores a state written by save_state into this (identically configured) Simulation;
+  /// the output files are cut back to their lengths at the checkpoint before the next write.
   void load_state(const std::vector<unsigned char>& bytes);
 
  private:
@@ -122,6 +129,7 @@ class Simulation {
   double rate_ = 0.0;
   std::function<void(const Simulation&)> on_failure_;
   std::function<void(std::uint64_t, std::uint64_t)> progress_;
+  std::function<bool()> stop_check_;
 };
 
 }  // namespace mesopart

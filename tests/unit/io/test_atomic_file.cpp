@@ -83,3 +83,39 @@ TEST(AtomicFile, FailedRenameRemovesTempFileAndKeepsTarget) {
   EXPECT_TRUE(fs::is_directory(fs::path(path) / "keep"));
   EXPECT_EQ(dir.entry_count(), 1u);  // only the directory: the temp file is gone
 }
+
+// A temp file that a process killed while writing left behind: removed when its process is gone
+// (or had this process's pid, necessarily an earlier process), kept while it lives.
+TEST(AtomicFile, StaleTempFilesOfGoneProcessesAreRemoved) {
+  ScratchDir dir;
+  const long dead = 999999999;  // above any pid_max: no such process
+  const long alive = static_cast<long>(::getppid());
+  const long self = static_cast<long>(::getpid());
+  for (const std::string name :
+       {"state_100.ckpt.tmp.999999999", "state_7.ckpt.tmp.999999999", "rdf.csv.tmp.999999999"})
+    dir.write(name, "partial");
+  dir.write("state_100.ckpt.tmp." + std::to_string(alive), "being written");
+  dir.write("state_20.ckpt.tmp." + std::to_string(self), "from an earlier process");
+  // Not temp files of the targets: another name, no number, a non-numeric pid, a stray suffix.
+  for (const std::string name : {"other.ckpt.tmp.999999999", "state_.ckpt.tmp.999999999",
+                                 "state_x.ckpt.tmp.999999999", "state_1.ckpt.tmp.12a",
+                                 "state_1.ckpt.old.tmp.999999999"})
+    dir.write(name, "keep");
+  const auto removed = remove_stale_temp_files(dir.file("state_{step}.ckpt"));
+  ASSERT_EQ(removed.size(), 3u);
+  EXPECT_EQ(removed[0].path, dir.file("state_100.ckpt.tmp.999999999"));
+  EXPECT_EQ(removed[0].pid, dead);
+  EXPECT_EQ(removed[1].path, dir.file("state_20.ckpt.tmp." + std::to_string(self)));
+  EXPECT_EQ(removed[2].path, dir.file("state_7.ckpt.tmp.999999999"));
+  EXPECT_TRUE(fs::exists(dir.file("state_100.ckpt.tmp." + std::to_string(alive))));
+  EXPECT_TRUE(fs::exists(dir.file("rdf.csv.tmp.999999999")));  // another target
+  const auto rdf = remove_stale_temp_files(dir.file("rdf.csv"));
+  ASSERT_EQ(rdf.size(), 1u);
+  EXPECT_FALSE(fs::exists(dir.file("rdf.csv.tmp.999999999")));
+  EXPECT_EQ(dir.entry_count(), 6u);  // the live one and the five that are not temp files
+  EXPECT_TRUE(remove_stale_temp_files(dir.file("missing_dir/state.ckpt")).empty());
+}
+
+TEST(AtomicFile, TempPathIsTheOneWriteUses) {
+  EXPECT_EQ(temp_path_for("out/state.ckpt", 42), "out/state.ckpt.tmp.42");
+}

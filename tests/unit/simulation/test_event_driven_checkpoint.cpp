@@ -142,6 +142,37 @@ TEST(EventDrivenCheckpoint, SplitRunResumesByteForByte) {
   EXPECT_NE(past.find("past the end of the run (10 samples)"), std::string::npos) << past;
 }
 
+// The stop check (SIGINT/SIGTERM in the CLI) ends the run after a sample with a checkpoint of
+// it and every file written up to it; resuming from that checkpoint gives the straight run.
+TEST(EventDrivenCheckpoint, StoppedRunCheckpointsWhereItStoppedAndResumes) {
+  const System start = spheres(64, 0.3, 9);
+  const fs::path a = scratch("straight"), b = scratch("stopped");
+  {
+    EventDrivenSimulation sim(start);
+    sim.run(schedule(a, 12));
+    EXPECT_FALSE(sim.stopped_at().has_value());
+  }
+  {
+    EventDrivenSimulation sim(start);
+    std::uint64_t polls = 0;
+    sim.set_stop_check([&] { return ++polls == 7; });
+    sim.run(schedule(b, 12));
+    EXPECT_EQ(sim.stopped_at(), std::optional<std::uint64_t>(7));
+    ASSERT_EQ(sim.checkpoints_written().size(), 1u);
+    EXPECT_EQ(sim.checkpoints_written()[0], (b / "ckpt_7.bin").string());
+  }
+  const std::string thermo = slurp(b / "thermo.csv");
+  EXPECT_EQ(std::count(thermo.begin(), thermo.end(), '\n'), 8);  // header + 7 rows
+  EXPECT_EQ(slurp(a / "thermo.csv").substr(0, thermo.size()), thermo);
+  EXPECT_TRUE(fs::exists(b / "rdf.csv"));  // the analyses as at an end
+  {
+    EventDrivenSimulation sim(start);
+    sim.load_checkpoint((b / "ckpt_7.bin").string());
+    sim.run(schedule(b, 12));
+  }
+  for (const char* f : kFiles) EXPECT_EQ(slurp(a / f), slurp(b / f)) << f << " differs";
+}
+
 TEST(EventDrivenCheckpoint, CubesSplitRunResumesByteForByte) {
   LatticeStartParams p;
   p.bodies_per_axis = 3;

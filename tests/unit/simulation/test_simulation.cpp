@@ -2,8 +2,12 @@
 // energy, Newton's third law (zero net force), momentum conservation, NVE energy error ~ dt^2,
 // identical trajectories for 1 and 2 threads, and the explosion guards.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
 
 #include "mesopart/core/error.hpp"
 #include "mesopart/integrators/berendsen.hpp"
@@ -14,6 +18,7 @@
 #include "mesopart/particles/kinetic.hpp"
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/velocities.hpp"
+#include "mesopart/simulation/observers/writers.hpp"
 #include "mesopart/simulation/simulation.hpp"
 #ifdef MESOPART_HAVE_OPENMP
 #include <omp.h>
@@ -201,6 +206,57 @@ TEST(Simulation, ResumeFromStateIsBitForBit) {
     ASSERT_EQ(a.x[i], b.x[i]);
     ASSERT_EQ(a.v[i], b.v[i]);
   }
+}
+
+std::string slurp(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string scratch(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("mesopart_sim_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  return dir.string();
+}
+
+TEST(Simulation, StopCheckEndsTheRunAfterThatStep) {
+  auto sim = make_sim(fluid(108, 0.5, 1.0, 13), 0.002);
+  int polls = 0;
+  sim->set_stop_check([&] { return ++polls == 7; });
+  EXPECT_EQ(sim->run(20), 7u);
+  EXPECT_EQ(sim->system().step, 7u);
+  EXPECT_EQ(polls, 7);
+  // Asked on the last step, the run is complete: the check is not even polled then.
+  sim->set_stop_check([] { return true; });
+  EXPECT_EQ(sim->run(1), 1u);
+}
+
+// The frames written after the checkpoint by a run that then died are cut away on resume,
+// not written twice; what is before the checkpoint stays as it was.
+TEST(Simulation, ResumeCutsOutputsBackToTheCheckpoint) {
+  const std::string dir = scratch("resume_cut");
+  const std::string straight_path = dir + "/straight.xyz", split_path = dir + "/split.xyz";
+  auto straight = make_sim(fluid(108, 0.5, 1.0, 14), 0.002);
+  straight->add_observer(std::make_unique<ExtxyzWriter>(straight_path, 5, false));
+  straight->run(40);
+  auto first = make_sim(fluid(108, 0.5, 1.0, 14), 0.002);
+  first->add_observer(std::make_unique<ExtxyzWriter>(split_path, 5, false));
+  first->run(20);
+  const std::vector<unsigned char> state = first->save_state();
+  first->run(12, false);  // frames of steps 25, 30: written, then the run "dies"
+  first.reset();
+  auto resumed = make_sim(fluid(10, 0.5, 1.0, 99), 0.002);
+  resumed->add_observer(std::make_unique<ExtxyzWriter>(split_path, 5, true));
+  resumed->load_state(state);
+  resumed->run(20, false);
+  const std::string a = slurp(straight_path), b = slurp(split_path);
+  EXPECT_FALSE(a.empty());
+  EXPECT_EQ(a, b);
+  std::filesystem::remove_all(dir);
 }
 
 }  // namespace

@@ -22,6 +22,7 @@ class RdfObserver final : public Observer {
   std::string name() const override { return "rdf"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override;
+  std::vector<std::string> replaced_files() const override { return {path_}; }
   void save_state(ByteWriter& w) const override;
   void load_state(ByteReader& r) override;
 
@@ -55,6 +56,7 @@ class MsdObserver final : public Observer {
   std::string name() const override { return "msd"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override;
+  std::vector<std::string> replaced_files() const override { return {path_, fit_path_}; }
   void save_state(ByteWriter& w) const override;
   void load_state(ByteReader& r) override;
 

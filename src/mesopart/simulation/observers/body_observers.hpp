@@ -52,6 +52,7 @@ class BodyRdfObserver final : public Observer {
   std::string name() const override { return "body_rdf"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override;
+  std::vector<std::string> replaced_files() const override { return {path_}; }
   void save_state(ByteWriter& w) const override;
   void load_state(ByteReader& r) override;
 
@@ -94,6 +95,9 @@ class BodyMsdObserver final : public Observer {
   std::string name() const override { return "body_msd"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override;
+  std::vector<std::string> replaced_files() const override {
+    return {path_, settings_.fit_path};
+  }
   void save_state(ByteWriter& w) const override;
   void load_state(ByteReader& r) override;
 
@@ -132,6 +136,7 @@ class OrderObserver final : public Observer {
   std::string name() const override { return "order"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
   void save_state(ByteWriter& w) const override;
   void load_state(ByteReader& r) override;
 

@@ -169,6 +169,11 @@ void GranularStatsWriter::finish(const Simulation&) {
   histogram_.flush();
 }
 
+std::vector<OutputFile*> GranularStatsWriter::appended_files() {
+  if (histogram_) return {&out_, &histogram_};
+  return {&out_};
+}
+
 ContactWriter::ContactWriter(std::string path, std::uint64_t every, bool append,
                              const GranularPair* pair, const Walls* walls)
     : Observer(every),

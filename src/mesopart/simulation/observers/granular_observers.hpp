@@ -31,6 +31,7 @@ class WallWriter final : public Observer {
   std::string name() const override { return "walls"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
 
  private:
   const Walls* walls_;
@@ -49,6 +50,7 @@ class SubstrateWriter final : public Observer {
   std::string name() const override { return "substrates"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
   void save_state(ByteWriter& w) const override;
   void load_state(ByteReader& r) override;
 
@@ -75,6 +77,7 @@ class GranularStatsWriter final : public Observer {
   std::string name() const override { return "granular_stats"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override;
+  std::vector<OutputFile*> appended_files() override;
 
  private:
   PackingOptions packing_;
@@ -93,6 +96,7 @@ class ContactWriter final : public Observer {
   bool needs_contact_forces() const override { return true; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
 
  private:
   const GranularPair* pair_;

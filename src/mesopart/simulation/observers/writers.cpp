@@ -2,10 +2,6 @@
 
 #include <fmt/format.h>
 
-#include <cerrno>
-#include <cstring>
-#include <filesystem>
-
 #include "mesopart/core/error.hpp"
 #include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/io/extxyz.hpp"
@@ -13,44 +9,6 @@
 #include "mesopart/simulation/simulation.hpp"
 
 namespace mesopart {
-
-OutputFile::OutputFile(std::string path, bool append, std::string header)
-    : path_(std::move(path)), append_(append), header_(std::move(header)) {
-  // Can it be written? Appending creates nothing new in an existing file and truncates
-  // nothing; a file that did not exist is removed again so a failed set-up leaves no trace.
-  const bool existed = std::filesystem::exists(path_);
-  {
-    std::ofstream probe(path_, std::ios::out | std::ios::app);
-    if (!probe)
-      throw Error(fmt::format("cannot open '{}' for writing: {}", path_, std::strerror(errno)),
-                  "output", "check that the directory exists and is writable");
-  }
-  if (!existed) {
-    std::error_code ignored;
-    std::filesystem::remove(path_, ignored);
-  }
-}
-
-std::ostream& OutputFile::operator*() {
-  if (!out_) {
-    out_ = std::make_unique<std::ofstream>(
-        path_, append_ ? std::ios::out | std::ios::app : std::ios::out | std::ios::trunc);
-    if (!*out_)
-      throw Error(fmt::format("cannot open '{}' for writing: {}", path_, std::strerror(errno)),
-                  "output", "check that the directory exists and is writable");
-    if (!append_ && !header_.empty()) *out_ << header_;
-  }
-  return *out_;
-}
-
-void OutputFile::flush() {
-  if (path_.empty()) return;
-  (**this).flush();  // at the end of a run: a file with no rows still gets its header
-}
-
-OutputFile open_output(const std::string& path, bool append, std::string header) {
-  return OutputFile(path, append, std::move(header));
-}
 
 ThermoWriter::ThermoWriter(std::string path, std::uint64_t every, bool append, bool bodies)
     : Observer(every),
@@ -67,7 +25,7 @@ std::string ThermoWriter::header(bool bodies) {
 void ThermoWriter::observe(const Simulation& sim) {
   const ThermoSample s = sim.thermo();
   *out_ << fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},"
-                       "{:.10g},{:.10g},{:.4g}",
+                       "{:.10g},{:.10g},{:.3e}",
                        s.step, s.time, s.temperature, s.kinetic_energy, s.potential_energy,
                        s.total_energy, s.pressure, s.pressure_tensor(0, 0),
                        s.pressure_tensor(1, 1), s.pressure_tensor(2, 2), s.number_density,

@@ -1,48 +1,20 @@
 // The writers a run schedules, each an Observer with its own `every`: thermo CSV, extended-XYZ
 // trajectory, LAMMPS text dump and binary checkpoint. File formats live in io/; these only
-// open files, decide when, and keep appending across a resume.
+// open files (io/output_file), decide when, and keep appending across a resume.
 #pragma once
 #include <fstream>
 #include <memory>
 #include <string>
 
+#include "mesopart/io/output_file.hpp"
 #include "mesopart/simulation/observer.hpp"
 
 namespace mesopart {
 
-/// An output file opened at its first write, not when the run is built: a run whose set-up
-/// check fails (a time step too large, walls that cross, overlaps) leaves every file of an
-/// earlier run in the same directory untouched. Construction checks that the file can be
-/// written (opening it for appending, which changes nothing), so a bad path still fails at
-/// once. On the first write it is truncated (or appended to, on a resume) and, unless
-/// appending, `header` goes first.
-class OutputFile {
- public:
-  OutputFile() = default;
-  OutputFile(std::string path, bool append, std::string header = {});
-  /// The stream, opened on first use; throws a clear Error if it cannot be.
-  std::ostream& operator*();
-  std::ostream* operator->() { return &**this; }
-  /// A file was configured (an empty OutputFile stands for "no such output").
-  explicit operator bool() const { return !path_.empty(); }
-  /// Opens the file if no row was written yet (so it exists, with its header), then flushes.
-  /// Observers call it from finish(), which runs only once a run has started.
-  void flush();
-  const std::string& path() const { return path_; }
-
- private:
-  std::string path_;
-  bool append_ = false;
-  std::string header_;
-  std::unique_ptr<std::ofstream> out_;
-};
-
-/// An OutputFile for `path` (appending when `append`, a resumed run), with `header` written
-/// first on a fresh file; throws a clear Error now if the path cannot be written.
-OutputFile open_output(const std::string& path, bool append, std::string header = {});
-
 /// thermo CSV: step,time,temperature,kinetic_energy,potential_energy,total_energy,pressure,
-/// pxx,pyy,pzz,density,particle_steps_per_second.
+/// pxx,pyy,pzz,density,particle_steps_per_second. The last is written with a fixed width
+/// (%.3e), so the file's length, which checkpoints record, does not depend on the machine's
+/// speed: a run and the same run resumed write checkpoints equal byte for byte.
 class ThermoWriter final : public Observer {
  public:
   /// `bodies`: the system has rigid bodies; two columns more, the translational and the
@@ -53,6 +25,7 @@ class ThermoWriter final : public Observer {
   bool needs_virial() const override { return true; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
   static std::string header(bool bodies = false);
 
  private:
@@ -67,6 +40,7 @@ class ExtxyzWriter final : public Observer {
   std::string name() const override { return "extxyz"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
 
  private:
   OutputFile out_;
@@ -78,6 +52,7 @@ class LammpsDumpWriter final : public Observer {
   std::string name() const override { return "lammps_dump"; }
   void observe(const Simulation& sim) override;
   void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
 
  private:
   OutputFile out_;
@@ -90,6 +65,7 @@ class CheckpointWriter final : public Observer {
   CheckpointWriter(std::string path, std::uint64_t every) : Observer(every), path_(std::move(path)) {}
   std::string name() const override { return "checkpoint"; }
   void observe(const Simulation& sim) override;
+  std::vector<std::string> replaced_files() const override { return {path_}; }
   /// Writes a checkpoint of `sim` to `path` now (used on failure and at the end of a run).
   static void write(const Simulation& sim, const std::string& path);
   std::string path_for(std::uint64_t step) const;
