@@ -8,12 +8,14 @@
 
 #include "commands.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/io/atomic_file.hpp"
 #include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/simulation/config.hpp"
 #include "mesopart/simulation/config_event_driven.hpp"
 #include "mesopart/simulation/observers/dpd_temperature_check.hpp"
 #include "mesopart/simulation/observers/writers.hpp"
 #include "progress.hpp"
+#include "stop_signals.hpp"
 #ifdef MESOPART_HAVE_OPENMP
 #include <omp.h>
 #endif
@@ -29,6 +31,34 @@ struct RunOptions {
   int threads = -1;
   bool quiet = false;
 };
+/// The checkpoint a run stopped by SIGINT/SIGTERM writes when the input names none.
+constexpr const char* kInterruptedCheckpoint = "interrupted.ckpt";
+
+/// Removes the temp files that processes killed while rewriting `targets` left (see
+/// remove_stale_temp_files), saying so: done at the start, before this run writes anything.
+void clean_stale_temp_files(const std::vector<std::string>& targets) {
+  for (const std::string& target : targets) {
+    if (target.empty()) continue;
+    for (const StaleTempFile& f : mesopart::remove_stale_temp_files(target))
+      fmt::print(stderr, "mesopart: removed '{}', a temp file left by process {}, which is gone\n",
+                 f.path, f.pid);
+  }
+}
+
+/// The last lines of a run stopped by a signal; returns the documented exit status.
+int report_stop(int signal, const std::string& where, const std::string& checkpoint) {
+  if (checkpoint.empty()) {
+    fmt::print(stderr, "mesopart: stopped by {} at {}; outputs flushed (no checkpoint path)\n",
+               stop_signal_name(signal), where);
+  } else {
+    fmt::print(stderr,
+               "mesopart: stopped by {} at {}; outputs flushed, checkpoint '{}'; continue with "
+               "--resume '{}'\n",
+               stop_signal_name(signal), where, checkpoint, checkpoint);
+  }
+  return stopped_exit_status(signal);
+}
+
 /// An input with [event_driven]: exact hard-body MD on a time schedule (no steps).
 /// --steps limits the number of thermo samples; --resume continues from a checkpoint that
 /// [event_driven.checkpoint] wrote.
@@ -38,6 +68,13 @@ int run_event_driven(const RunOptions& opt) {
   build.output_directory = opt.output_dir;
   EventDrivenConfig config = build_event_driven_from_toml_file(opt.input, build);
   EventDrivenSimulation& sim = *config.simulation;
+  // A stop writes its checkpoint where the schedule's go, or (none planned) to
+  // interrupted.ckpt: a path alone, with no `every` and no final one, writes only that.
+  if (config.schedule.checkpoint_path.empty())
+    config.schedule.checkpoint_path =
+        (std::filesystem::path(config.output_directory) / kInterruptedCheckpoint).string();
+  clean_stale_temp_files({config.schedule.checkpoint_path, config.schedule.rdf_path,
+                           config.schedule.msd_path, config.schedule.msd_fit_path});
   if (opt.steps >= 0)
     config.schedule.duration = std::min(
         config.schedule.duration, static_cast<double>(opt.steps) * config.schedule.sample_every);
@@ -70,11 +107,17 @@ int run_event_driven(const RunOptions& opt) {
                c.packing_fraction, c.collisions, c.duration);
   }
   std::uint64_t total_collisions = 0;
+  install_stop_signals();
+  sim.set_stop_check([] { return stop_signal() != 0; });
   Progress progress(samples - first_sample, first_sample, 1, opt.quiet);
   const EventDrivenSample last = sim.run(config.schedule, [&](std::uint64_t done, std::uint64_t) {
     progress.update(done - first_sample, 0.0);
   });
   progress.finish();
+  if (const auto at = sim.stopped_at())
+    return report_stop(stop_signal(), fmt::format("sample {} (t = {:.6g})", *at, sim.time()),
+                       sim.checkpoints_written().empty() ? std::string()
+                                                         : sim.checkpoints_written().back());
   if (config.schedule.checkpoint_final && !sim.checkpoints_written().empty())
     fmt::print(stderr, "mesopart: checkpoint '{}'\n", sim.checkpoints_written().back());
   total_collisions =
@@ -115,6 +158,19 @@ Command add_run_command(CLI::App& app) {
     build.output_directory = opt->output_dir;
     RunConfig config = build_from_toml_file(opt->input, build);
     Simulation& sim = *config.simulation;
+    const std::string failure_path =
+        (std::filesystem::path(config.output_directory) / "failed.ckpt").string();
+    // A stop writes its checkpoint where the input's go, or (none configured) here.
+    const std::string stop_pattern =
+        config.checkpoint.enabled
+            ? config.checkpoint.path
+            : (std::filesystem::path(config.output_directory) / kInterruptedCheckpoint).string();
+    {
+      std::vector<std::string> targets{failure_path, stop_pattern};
+      for (const auto& observer : sim.observers())
+        for (const std::string& path : observer->replaced_files()) targets.push_back(path);
+      clean_stale_temp_files(targets);
+    }
     const int threads = opt->threads >= 0 ? opt->threads : config.threads;
 #ifdef MESOPART_HAVE_OPENMP
     if (threads > 0) omp_set_num_threads(threads);
@@ -145,8 +201,6 @@ Command add_run_command(CLI::App& app) {
       fmt::print(stderr, "mesopart: {}\n", report.summary);
     }
     // A run that fails writes a last checkpoint beside the others so nothing is lost.
-    const std::string failure_path =
-        (std::filesystem::path(config.output_directory) / "failed.ckpt").string();
     sim.set_failure_handler([failure_path](const Simulation& s) {
       try {
         CheckpointWriter::write(s, failure_path);
@@ -165,9 +219,18 @@ Command add_run_command(CLI::App& app) {
     sim.set_progress([&](std::uint64_t done, std::uint64_t) {
       progress.update(done, sim.particle_steps_per_second());
     });
+    install_stop_signals();
+    sim.set_stop_check([] { return stop_signal() != 0; });
     const auto t0 = std::chrono::steady_clock::now();
-    sim.run(steps, !build.resume);
+    const std::uint64_t done = sim.run(steps, !build.resume);
     progress.finish();
+    if (done < steps) {
+      // Stopped by a signal: the observers have flushed (and rewritten the analyses) as at
+      // the end; a checkpoint of this step makes the outputs resumable from here.
+      const std::string path = CheckpointWriter(stop_pattern, 0).path_for(sys.step);
+      CheckpointWriter::write(sim, path);
+      return report_stop(stop_signal(), fmt::format("step {}", sys.step), path);
+    }
     for (const auto& observer : sim.observers())
       if (const auto* check = dynamic_cast<const DpdTemperatureCheck*>(observer.get()))
         for (const std::string& warning : check->warnings())
