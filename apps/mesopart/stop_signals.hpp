@@ -12,7 +12,7 @@ namespace mesopart::cli {
 void install_stop_signals();
 /// The signal received since install_stop_signals(), 0 if none.
 int stop_signal();
-/// "SIGINT", "SIGTERM" (or "signal N").
+/// "SIGINT", "SIGTERM" (any other: "a signal").
 const char* stop_signal_name(int signal);
 /// 128 + the signal (130 for SIGINT, 143 for SIGTERM): the status a shell reports for a
 /// process the signal ended, which is what a stopped run is, only cleanly.
