@@ -478,6 +478,16 @@ every = 20
   BuildOptions b_options;
   b_options.output_directory = dir_b;
   b_options.resume = true;
+  // A resume continues the files it finds (cut back to their length at the checkpoint), so
+  // it needs them: into an empty directory it is refused, naming the file.
+  try {
+    RunConfig refused = build_from_toml_string(text, "in.toml", b_options);
+    refused.simulation->load_state(read_checkpoint(dir_a + "/ck_20.bin"));
+    ADD_FAILURE() << "a resume without its thermo file was accepted";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("thermo.csv' is missing"), std::string::npos) << e.what();
+  }
+  fs::copy_file(dir_a + "/thermo.csv", dir_b + "/thermo.csv");
   RunConfig b = build_from_toml_string(text, "in.toml", b_options);
   b.simulation->load_state(read_checkpoint(dir_a + "/ck_20.bin"));
   b.simulation->run(20, false);
