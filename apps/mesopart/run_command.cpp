@@ -99,6 +99,8 @@ int run_event_driven(const RunOptions& opt) {
   const std::uint64_t collisions_before =
       sim.has_cubes() ? sim.cubes()->total_collisions() : sim.spheres()->total_collisions();
   const auto t0 = std::chrono::steady_clock::now();
+  // From here a signal stops the run cleanly at its next sample (a compression ends first).
+  install_stop_signals();
   // A resumed run continues the compressed, equilibrated state of its checkpoint.
   if (config.compression && !build.resume) {
     const CompressionResult c = sim.compress(*config.compression);
@@ -107,7 +109,6 @@ int run_event_driven(const RunOptions& opt) {
                c.packing_fraction, c.collisions, c.duration);
   }
   std::uint64_t total_collisions = 0;
-  install_stop_signals();
   sim.set_stop_check([] { return stop_signal() != 0; });
   Progress progress(samples - first_sample, first_sample, 1, opt.quiet);
   const EventDrivenSample last = sim.run(config.schedule, [&](std::uint64_t done, std::uint64_t) {
@@ -196,6 +197,8 @@ Command add_run_command(CLI::App& app) {
                "thread(s)\n",
                MESOPART_VERSION, sys.particles.n_local(), sys.box.length(0), sys.box.length(1),
                sys.box.length(2), sys.dt, used_threads);
+    // From here a signal stops the run cleanly after its next step (a minimisation ends first).
+    install_stop_signals();
     if (config.minimize.enabled && !build.resume) {
       const MinimizeReport report = minimize_before_run(config);
       fmt::print(stderr, "mesopart: {}\n", report.summary);
@@ -219,7 +222,6 @@ Command add_run_command(CLI::App& app) {
     sim.set_progress([&](std::uint64_t done, std::uint64_t) {
       progress.update(done, sim.particle_steps_per_second());
     });
-    install_stop_signals();
     sim.set_stop_check([] { return stop_signal() != 0; });
     const auto t0 = std::chrono::steady_clock::now();
     const std::uint64_t done = sim.run(steps, !build.resume);

@@ -150,6 +150,15 @@ cmp <(cut -d, -f12 --complement "$d/thermo.csv") \
 ((step % 150 == 0)) || rm "$d/state_$step.ckpt"  # the one checkpoint the straight run has not
 same "$d"
 
+# SIGTERM with no [output.checkpoint]: the stop checkpoint is interrupted.ckpt, and it resumes.
+sed '/^\[output.checkpoint\]/,/^every = 150/d' "$work/soft.toml" > "$work/soft_nockpt.toml"
+d="$work/term_nockpt"; mkdir -p "$d"
+start "$d" "$work/soft_nockpt.toml"; wait_for "$d/traj.xyz"; stop TERM 143
+grep -q "stopped by SIGTERM at step .*checkpoint '$d/interrupted.ckpt'" "$d.log" \
+  || { cat "$d.log"; fail "no interrupted.ckpt named"; }
+"$bin" run "$work/soft_nockpt.toml" --output-dir "$d" --resume "$d/interrupted.ckpt" -q 2>> "$d.log"
+for f in traj.xyz rdf.csv msd.csv; do cmp "$work/straight/$f" "$d/$f" || fail "$d/$f differs"; done
+
 # Stale temp files: those of a dead process are removed at the next start, a live one's stays.
 d="$work/stale"; mkdir -p "$d"
 dead="$(sh -c 'echo $$')"
