@@ -11,6 +11,7 @@
 #include "mesopart/io/system_state.hpp"
 #include "mesopart/particles/kinetic.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
+#include "mesopart/simulation/output_lengths.hpp"
 
 namespace mesopart {
 
@@ -255,10 +256,11 @@ ForceTally Simulation::compute_forces(const ForceFlags& flags) {
   return tally;
 }
 
-void Simulation::run(std::uint64_t steps, bool observe_start) {
+std::uint64_t Simulation::run(std::uint64_t steps, bool observe_start) {
   using clock = std::chrono::steady_clock;
   // Set-up errors (bad configuration) propagate as they are: there is no run state to save.
   if (!ready_) setup();
+  std::uint64_t done = steps;
   try {
     for (const auto& o : observers_) o->begin(*this);
     if (observe_start)
@@ -280,6 +282,10 @@ void Simulation::run(std::uint64_t steps, bool observe_start) {
       for (const auto& o : observers_)
         if (o->due(system_.step)) o->observe(*this);
       if (progress_) progress_(k, steps);
+      if (stop_check_ && k < steps && stop_check_()) {
+        done = k;
+        break;
+      }
     }
     for (const auto& o : observers_) o->finish(*this);
   } catch (const Error&) {
@@ -287,6 +293,7 @@ void Simulation::run(std::uint64_t steps, bool observe_start) {
     if (on_failure_) on_failure_(*this);
     throw;
   }
+  return done;
 }
 
 ThermoSample Simulation::thermo() const {
@@ -360,6 +367,9 @@ std::vector<unsigned char> Simulation::save_state() const {
     w.put_string(o->name());
     w.put_vector(observer_state(*o));
   }
+  // Through the const observers_ the observers themselves are not const: syncing their files
+  // changes what is on the disk, not the state saved above.
+  save_output_lengths(w, observers_);
   return std::move(w.bytes());
 }
 
@@ -410,6 +420,7 @@ void Simulation::load_state(const std::vector<unsigned char>& bytes) {
     saved_names.push_back(std::move(name));
     saved_states.push_back(std::move(state));
   }
+  load_output_lengths(r, observers_, "checkpoint");
   if (!r.at_end()) throw Error("checkpoint has trailing data", "checkpoint");
   std::vector<Observer*> stateful;
   std::vector<std::string> input_names;

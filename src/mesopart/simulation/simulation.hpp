@@ -73,8 +73,12 @@ class Simulation {
   /// setup() has run since the last change of interactions.
   bool is_set_up() const { return ready_; }
   /// Runs `steps` steps, calling due observers after each step (and at the start step
-  /// unless `observe_start` is false, as on a resume).
-  void run(std::uint64_t steps, bool observe_start = true);
+  /// unless `observe_start` is false, as on a resume). Returns the steps done: fewer when the
+  /// stop check asked to stop.
+  std::uint64_t run(std::uint64_t steps, bool observe_start = true);
+  /// Polled after every step (after its observers): when it returns true, run() ends there as
+  /// at its last step (observers finish). The CLI's SIGINT/SIGTERM handler feeds it.
+  void set_stop_check(std::function<bool()> check) { stop_check_ = std::move(check); }
   /// Called when a run stops on an error, before the error propagates (the CLI writes a
   /// last checkpoint here).
   void set_failure_handler(std::function<void(const Simulation&)> handler) {
@@ -101,12 +105,15 @@ class Simulation {
   const InputFingerprint& fingerprint() const { return fingerprint_; }
 
   /// Full state for a checkpoint: the fingerprint, then the state only (system clock,
-  /// particles, bodies, box; integrator, interaction, list and observer state). Structure
-  /// (species, parameters) is not restored from it: the input rebuilds it.
+  /// particles, bodies, box; integrator, interaction, list and observer state), then the
+  /// lengths of the observers' output files, which it first puts on the disk (the only thing
+  /// it changes, and no simulation state: simulation/output_lengths). Structure (species,
+  /// parameters) is not restored from it: the input rebuilds it.
   std::vector<unsigned char> save_state() const;
   /// Restores a state written by save_state into this Simulation, which must have been built
   /// from the same structure: throws Error naming each structural difference otherwise. dt
-  /// and stateless outputs are the input's; resume_notes() says which values differ.
+  /// and stateless outputs are the input's; resume_notes() says which values differ. The
+  /// output files are cut back to their lengths at the checkpoint before the next write.
   void load_state(const std::vector<unsigned char>& bytes);
   /// Run-control values the last load_state took from the input although the checkpoint had
   /// others ("integrator.dt = 0.01 from the input (checkpoint had 0.04)").
@@ -138,6 +145,7 @@ class Simulation {
   double rate_ = 0.0;
   std::function<void(const Simulation&)> on_failure_;
   std::function<void(std::uint64_t, std::uint64_t)> progress_;
+  std::function<bool()> stop_check_;
 };
 
 }  // namespace mesopart
