@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <CLI/CLI.hpp>
+#include <new>
 
 #include "commands.hpp"
 #include "mesopart/core/error.hpp"
@@ -29,6 +30,13 @@ int main(int argc, char** argv) {
     if (app.got_subcommand("shape")) return shape();
   } catch (const mesopart::Error& e) {
     fmt::print(stderr, "mesopart: error: {}\n", e.what());
+    return 1;
+  } catch (const std::bad_alloc&) {
+    // The builders refuse inputs too large for the machine before allocating (run_bounds);
+    // what still runs out of memory is reported as the user's problem, not a crash.
+    fmt::print(stderr,
+               "mesopart: error: out of memory\n  hint: use fewer particles or bodies, or a "
+               "machine with more memory\n");
     return 1;
   } catch (const std::exception& e) {
     fmt::print(stderr, "mesopart: internal error: {}\n", e.what());

@@ -41,11 +41,37 @@ std::array<int, 3> body_lattice_cells(const Shape& shape, const BodyLatticeOptio
   const Vec3 size = options.region_hi - options.region_lo;
   const Vec3 extent = lattice_extent(shape, options);
   const auto count = static_cast<long>(std::max<std::size_t>(options.count, 1));
+  // At most this many cells fit along each axis without the bodies overlapping: more bodies
+  // than the product cannot be placed, and no lattice with more cells on an axis can win
+  // (its room is below 1, and a lattice with room >= 1 exists), so the search stops there.
+  std::array<long, 3> fit{};
+  double capacity = 1.0;
+  for (int d = 0; d < 3; ++d) {
+    const double cells = extent[d] > 0 ? std::floor(size[d] / extent[d]) : HUGE_VAL;
+    fit[static_cast<std::size_t>(d)] =
+        static_cast<long>(std::clamp(cells, 1.0, static_cast<double>(count)));
+    capacity *= std::max(cells, 0.0);
+  }
+  if (static_cast<double>(count) > capacity)
+    throw Error(fmt::format("{} bodies of shape '{}' do not fit in the region: a lattice holds at "
+                            "most {:.0f} x {:.0f} x {:.0f} = {:.0f} of them (the region is "
+                            "{:.4g} x {:.4g} x {:.4g}, the body {:.4g} x {:.4g} x {:.4g}{})",
+                            options.count, shape.name, std::floor(size.x / extent.x),
+                            std::floor(size.y / extent.y), std::floor(size.z / extent.z), capacity,
+                            size.x, size.y, size.z, extent.x, extent.y, extent.z,
+                            options.orientation == BodyOrientation::random
+                                ? ", its bounding sphere: random orientations"
+                                : ""),
+                "body.count",
+                fmt::format("use at most {:.0f} bodies, a larger box (lower packing fraction) or "
+                            "aligned orientations",
+                            capacity));
   std::array<int, 3> best{1, 1, static_cast<int>(count)};
   double best_room = -1.0;
-  // Every (nx, ny) with nx * ny <= count and the smallest nz completing it: O(count) tries.
-  for (long nx = 1; nx <= count; ++nx)
-    for (long ny = 1; nx * ny <= count; ++ny) {
+  // Every (nx, ny) with nx * ny <= count (within the fitting cells) and the smallest nz
+  // completing it: O(count log count) tries at most.
+  for (long nx = 1; nx <= std::min(count, fit[0]); ++nx)
+    for (long ny = 1; ny <= fit[1] && nx * ny <= count; ++ny) {
       const long nz = (count + nx * ny - 1) / (nx * ny);
       const std::array<long, 3> n{nx, ny, nz};
       double room = HUGE_VAL;

@@ -34,6 +34,7 @@
 #include "mesopart/simulation/observers/analysis_observers.hpp"
 #include "mesopart/simulation/observers/dpd_temperature_check.hpp"
 #include "mesopart/simulation/observers/writers.hpp"
+#include "mesopart/simulation/run_bounds.hpp"
 
 namespace mesopart {
 
@@ -49,6 +50,8 @@ namespace fs = std::filesystem;
 constexpr double kMaxLatticePackingFraction = 0.74;
 /// Random sequential insertion jams near 0.38; 0.5 is refused up front as hopeless.
 constexpr double kMaxRandomPackingFraction = 0.5;
+/// The most tries [particles] max_attempts may give one sphere before insertion gives up.
+constexpr double kMaxInsertionAttempts = 1e8;
 /// [barostat] compressibility default: the isothermal compressibility of Groot-Warren DPD
 /// water (rho = 3, a = 25, kT = 1: dp/drho = kT kappa^-1 = 16 kT, beta = 1/(rho dp/drho) =
 /// 1/48), so tau is about the real relaxation time of such a fluid.
@@ -227,6 +230,12 @@ void fill_lattice(const TomlTable& t, const BoxSpec& box_spec, System& system) {
   const std::string type_name = t.required_choice("lattice", {"sc", "bcc", "fcc"});
   const LatticeType type = lattice_type_from_name(type_name);
   const auto count = t.required<std::uint64_t>("count", Range::positive());
+  // Before anything of size `count` exists (the species split, the lattice sites).
+  require_indexable(t, "count", static_cast<double>(count));
+  require_memory(t, "count", static_cast<double>(count),
+                 memory_estimate::particles(static_cast<double>(count)) +
+                     static_cast<double>(count) * sizeof(Vec3),
+                 "the particle arrays and the lattice sites");
   const SpeciesMix mix = read_mix(t, system.species, count);
   Box box;
   if (box_spec.box) {
@@ -279,6 +288,12 @@ void fill_lattice(const TomlTable& t, const BoxSpec& box_spec, System& system) {
 
 void fill_random(const TomlTable& t, const BoxSpec& box_spec, System& system) {
   const auto count = t.required<std::uint64_t>("count", Range::positive());
+  // Before anything of size `count` exists (the radii drawn, the positions placed).
+  require_indexable(t, "count", static_cast<double>(count));
+  require_memory(t, "count", static_cast<double>(count),
+                 memory_estimate::particles(static_cast<double>(count)) +
+                     static_cast<double>(count) * (sizeof(double) + sizeof(Vec3)),
+                 "the particle arrays and the insertion's radii and positions");
   const SpeciesMix mix = read_mix(t, system.species, count);
   const auto mass_density = t.find<double>("mass_density", Range::positive());
   InsertionOptions options;
@@ -295,8 +310,9 @@ void fill_random(const TomlTable& t, const BoxSpec& box_spec, System& system) {
                                         (*region_hi)[d], (*region_lo)[d]));
     options.region = InsertionRegion{*region_lo, *region_hi};
   }
-  options.max_attempts_per_sphere =
-      t.optional<std::uint64_t>("max_attempts", options.max_attempts_per_sphere, Range::positive());
+  // Bounded: the tries for one sphere run back to back (~0.1 us each), so 1e8 is seconds.
+  options.max_attempts_per_sphere = t.optional<std::uint64_t>(
+      "max_attempts", options.max_attempts_per_sphere, Range::closed(1, kMaxInsertionAttempts));
 
   // One radius distribution per species: the [particles] keys for a single species, the
   // species radius (mono) for a mixture.
@@ -870,12 +886,30 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
   }
 
   const TomlTable progress = t.table("progress");
+  // 0: no progress lines (as every = 0 turns any other output off).
   out.progress_every =
       progress.optional<std::uint64_t>("every", std::max<std::uint64_t>(1, steps / 100));
   progress.finish();
   read_granular_outputs(t, out.directory, append, granular, sim);
   t.finish();
   return out;
+}
+
+/// The start/every schedule of each analysis table present (defaults as their readers: start
+/// 0, every 100), read again after the readers validated them.
+std::vector<AnalysisSchedule> analysis_schedules(const TomlTable& analysis) {
+  std::vector<AnalysisSchedule> schedules;
+  for (const char* name : {"rdf", "msd", "granular", "body_rdf", "body_msd", "order"}) {
+    const TomlTable t = analysis.table(name);
+    if (!t.present()) continue;
+    AnalysisSchedule s;
+    s.table = t.path();
+    s.where = t.has("start") ? t.where("start") : t.where();
+    s.start = t.has("start") ? t.optional<std::uint64_t>("start", 0) : 0;
+    s.every = t.optional<std::uint64_t>("every", 100);
+    schedules.push_back(std::move(s));
+  }
+  return schedules;
 }
 
 void read_analysis(const TomlTable& root, const fs::path& out_dir, bool append,
@@ -933,6 +967,31 @@ void read_analysis(const TomlTable& root, const fs::path& out_dir, bool append,
   read_granular_analysis(t, out_dir, append, granular, sim);
   read_body_analysis(t, out_dir, append, sim);
   t.finish();
+}
+
+/// The particles with their neighbour lists, once the cut-offs and the skin are known and
+/// before the first list is built: refused at the key that set the particle count.
+void check_list_memory(const TomlTable& root, const System& system,
+                       const std::vector<std::unique_ptr<Interaction>>& interactions, double skin) {
+  const ParticleData& p = system.particles;
+  const double n = static_cast<double>(p.n_local());
+  if (n == 0) return;
+  double r_max = 0.0;
+  for (std::size_t i = 0; i < p.n_local(); ++i) r_max = std::max(r_max, p.radius[i]);
+  double reach = 0.0;
+  for (const auto& inter : interactions) {
+    for (int a = 0; a < system.species.size(); ++a)
+      for (int b = 0; b < system.species.size(); ++b) reach = std::max(reach, inter->cutoff(a, b));
+    reach = std::max(reach, inter->radius_factor() * 2.0 * r_max);
+  }
+  const double bytes = memory_estimate::particles(n) +
+                       memory_estimate::neighbor_list(n, n / system.box.volume(), reach + skin);
+  const std::vector<TomlTable> bodies = root.tables("body");
+  const TomlTable particles = root.table("particles");
+  const TomlTable& t = !bodies.empty() ? bodies.front() : particles;
+  require_memory(t, t.has("count") ? "count" : "file", n, bytes,
+                 fmt::format("{:.4g} particles with neighbour lists to {:.4g} (cut-off + skin)", n,
+                             reach + skin));
 }
 
 RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
@@ -1020,6 +1079,7 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
   const double skin = neighbor.optional<double>("skin", 0.3, Range::positive());
   const auto sort_every = neighbor.optional<std::uint64_t>("sort_every", 20);
   neighbor.finish();
+  check_list_memory(root, system, interactions, skin);
 
   config.minimize = read_minimize(root, system.dt, skin);
   if (config.minimize.enabled && bodies.any)
@@ -1048,6 +1108,7 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
   config.checkpoint = out.checkpoint;
   config.progress_every = out.progress_every;
   read_analysis(root, out.directory, options.resume, granular, sim);
+  config.analysis_schedules = analysis_schedules(root.table("analysis"));
   // DPD holds T only on average and only for a small enough dt: the run ends with a check.
   if (!dpd.thermostats.empty() && dpd.kT > 0.0)
     sim.add_observer(std::make_unique<DpdTemperatureCheck>(dpd.kT, kDpdTemperatureCheckEvery));
@@ -1098,6 +1159,23 @@ RadiusDistribution read_radius_distribution(const TomlTable& t, double species_r
 }
 
 }  // namespace config_detail
+
+std::vector<std::string> never_recorded_warnings(const RunConfig& config, std::uint64_t first,
+                                                 std::uint64_t last) {
+  std::vector<std::string> warnings;
+  for (const AnalysisSchedule& s : config.analysis_schedules) {
+    if (s.every == 0) continue;
+    // The first step >= max(start, first) that is a multiple of every.
+    const std::uint64_t from = std::max(s.start, first);
+    const std::uint64_t due = (from + s.every - 1) / s.every * s.every;
+    if (due <= last) continue;
+    warnings.push_back(fmt::format(
+        "{}: [{}] records nothing and writes no file: with start = {} and every = {} its first "
+        "sample would be step {}, past the last step {}",
+        s.where, s.table, s.start, s.every, due, last));
+  }
+  return warnings;
+}
 
 RunConfig build_from_toml_file(const std::string& path, const BuildOptions& options) {
   return build(TomlDocument::from_file(path), options);

@@ -7,6 +7,7 @@
 #include <memory>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mesopart/integrators/fire.hpp"
 #include "mesopart/simulation/simulation.hpp"
@@ -36,6 +37,14 @@ struct MinimizePlan {
   FireOptions fire;
 };
 
+/// An analysis on a start/every schedule ([analysis.rdf] ...): it records at the steps
+/// k >= start with k % every == 0.
+struct AnalysisSchedule {
+  std::string where;  ///< "file:line:analysis.rdf.start" (or the table, when start is absent)
+  std::string table;  ///< "analysis.rdf"
+  std::uint64_t start = 0, every = 1;
+};
+
 struct RunConfig {
   std::unique_ptr<Simulation> simulation;
   std::uint64_t steps = 0;  ///< [run] steps
@@ -50,7 +59,15 @@ struct RunConfig {
   double initial_kT = 0.0;
   bool assigned_velocities = false;
   bool resume = false;
+  /// Every analysis with a start/every schedule, for never_recorded_warnings.
+  std::vector<AnalysisSchedule> analysis_schedules;
 };
+
+/// One warning for each analysis of `config` that records nothing in the steps first..last
+/// (its first due step lies past the last step), naming the key and the values: such an
+/// analysis writes no file, so the run would end silently without it.
+std::vector<std::string> never_recorded_warnings(const RunConfig& config, std::uint64_t first,
+                                                 std::uint64_t last);
 
 /// Reads, validates and builds `path`. Throws Error (where = "file:line:key") on any problem.
 RunConfig build_from_toml_file(const std::string& path, const BuildOptions& options = {});

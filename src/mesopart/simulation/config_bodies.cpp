@@ -1,5 +1,6 @@
 #include "mesopart/simulation/config_bodies.hpp"
 #include "mesopart/simulation/config_util.hpp"
+#include "mesopart/simulation/run_bounds.hpp"
 
 #include <fmt/format.h>
 
@@ -135,6 +136,19 @@ BodyParts add_bodies(const TomlTable& root, const std::optional<Box>& box,
     b.name = t.optional<std::string>("name", b.shape.name);
     total_volume += static_cast<double>(b.count) * b.shape.volume;
     bodies.push_back(std::move(b));
+  }
+  // Before any body exists: every table's bodies with their member spheres must fit in
+  // memory and in the 32-bit particle indices (refused at the table that overflows).
+  double bytes = 0.0, members = 0.0;
+  for (std::size_t k = 0; k < tables.size(); ++k) {
+    const auto n = static_cast<double>(bodies[k].count);
+    const auto spheres = static_cast<double>(bodies[k].shape.spheres.size());
+    bytes += memory_estimate::bodies(n, spheres);
+    members += n * spheres;
+    require_indexable(tables[k], "count", members);
+    require_memory(tables[k], "count", n, bytes,
+                   fmt::format("{:.4g} rigid bodies of {:.0f} spheres each{}", n, spheres,
+                               k > 0 ? " with the bodies of the tables before" : ""));
   }
   for (std::size_t k = 1; k < tables.size(); ++k)
     tables[k].forbid("packing_fraction",
