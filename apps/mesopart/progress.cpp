@@ -22,10 +22,24 @@ Progress::Progress(std::uint64_t total_steps, std::uint64_t first_step, std::uin
     : total_(total_steps),
       first_step_(first_step),
       every_(std::max<std::uint64_t>(1, log_every)),
-      quiet_(quiet),
+      quiet_(quiet || log_every == 0),
       tty_(isatty(STDERR_FILENO) == 1),
       start_(std::chrono::steady_clock::now()),
       last_draw_(start_) {}
+
+Progress Progress::phase(std::string label, bool quiet) {
+  Progress p(100, 0, 1, quiet);
+  p.label_ = std::move(label);
+  return p;
+}
+
+void Progress::update_fraction(double fraction) {
+  const auto done = static_cast<std::uint64_t>(std::clamp(fraction, 0.0, 1.0) * 100.0);
+  if (any_ && done <= last_done_) return;
+  any_ = true;
+  last_done_ = done;
+  update(done, 0.0);
+}
 
 std::string Progress::line(std::uint64_t done, double rate) const {
   const double elapsed =
@@ -33,6 +47,9 @@ std::string Progress::line(std::uint64_t done, double rate) const {
   const double steps_per_s = elapsed > 0 ? static_cast<double>(done) / elapsed : 0.0;
   const double eta = steps_per_s > 0 ? static_cast<double>(total_ - done) / steps_per_s : -1;
   const double pct = total_ > 0 ? 100.0 * static_cast<double>(done) / total_ : 100.0;
+  if (!label_.empty())
+    return fmt::format("{} ({:5.1f}%)  elapsed {}  ETA {}", label_, pct, format_duration(elapsed),
+                       format_duration(eta));
   return fmt::format("step {} ({:5.1f}%)  {:.4g} steps/s  {:.3g} particle-steps/s  ETA {}",
                      first_step_ + done, pct, steps_per_s, rate, format_duration(eta));
 }

@@ -5,6 +5,7 @@
 #include <chrono>
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 #include "commands.hpp"
 #include "mesopart/core/error.hpp"
@@ -58,22 +59,45 @@ int run_event_driven(const RunOptions& opt) {
              "mesopart {}: event-driven hard {}s, {} bodies, box {:.6g} x {:.6g} x {:.6g}\n",
              MESOPART_VERSION, config.shape, sim.size(), sim.box().length(0), sim.box().length(1),
              sim.box().length(2));
+  for (const std::string& warning : config.warnings)
+    fmt::print(stderr, "mesopart: warning: {}\n", warning);
   // Collisions before this invocation (a resumed run's checkpoint), left out of the rate.
   const std::uint64_t collisions_before =
       sim.has_cubes() ? sim.cubes()->total_collisions() : sim.spheres()->total_collisions();
   const auto t0 = std::chrono::steady_clock::now();
   // A resumed run continues the compressed, equilibrated state of its checkpoint.
   if (config.compression && !build.resume) {
-    const CompressionResult c = sim.compress(*config.compression);
+    CompressionParams params = *config.compression;
+    Progress growth = Progress::phase(
+        fmt::format("compressing to packing fraction {:.6g}", params.target_packing_fraction),
+        opt.quiet);
+    params.progress = [&](double fraction) { growth.update_fraction(fraction); };
+    const CompressionResult c = sim.compress(params);
+    growth.update_fraction(1.0);
+    growth.finish();
     fmt::print(stderr,
                "mesopart: compressed to packing fraction {:.6g} in {} collisions (t = {:.4g})\n",
                c.packing_fraction, c.collisions, c.duration);
   }
   std::uint64_t total_collisions = 0;
   Progress progress(samples - first_sample, first_sample, 1, opt.quiet);
-  const EventDrivenSample last = sim.run(config.schedule, [&](std::uint64_t done, std::uint64_t) {
-    progress.update(done - first_sample, 0.0);
-  });
+  // A resumed run does not equilibrate again.
+  std::optional<Progress> equilibration;
+  if (config.schedule.equilibrate > 0 && !build.resume)
+    equilibration = Progress::phase(
+        fmt::format("equilibrating for t = {:.6g}", config.schedule.equilibrate), opt.quiet);
+  const EventDrivenSample last = sim.run(
+      config.schedule,
+      [&](std::uint64_t done, std::uint64_t) {
+        if (equilibration) {
+          equilibration->finish();
+          equilibration.reset();
+        }
+        progress.update(done - first_sample, 0.0);
+      },
+      [&](double fraction) {
+        if (equilibration) equilibration->update_fraction(fraction);
+      });
   progress.finish();
   if (config.schedule.checkpoint_final && !sim.checkpoints_written().empty())
     fmt::print(stderr, "mesopart: checkpoint '{}'\n", sim.checkpoints_written().back());
@@ -161,6 +185,10 @@ Command add_run_command(CLI::App& app) {
     for (const std::string& note : sim.setup_notes()) fmt::print(stderr, "mesopart: {}\n", note);
     const std::uint64_t start_step = sys.step;
     const std::uint64_t steps = total - start_step;
+    // A resumed run observes the steps after its checkpoint's; a new one step 0 too.
+    for (const std::string& warning :
+         never_recorded_warnings(config, build.resume ? start_step + 1 : start_step, total))
+      fmt::print(stderr, "mesopart: warning: {}\n", warning);
     Progress progress(steps, start_step, config.progress_every, opt->quiet);
     sim.set_progress([&](std::uint64_t done, std::uint64_t) {
       progress.update(done, sim.particle_steps_per_second());

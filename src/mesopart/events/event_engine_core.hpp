@@ -20,6 +20,7 @@
 #pragma once
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <initializer_list>
 #include <span>
 #include <vector>
@@ -37,6 +38,10 @@ class EventEngineCore {
   // ---- running ----
   /// Processes every event up to time t (>= time()) and brings every particle to t.
   void run_until(double t);
+  /// run_until(t), calling progress(time()) after every `block` collisions (for a progress
+  /// line): the same events in the same order, only the loop is cut, so the run is bit for
+  /// bit that of run_until(t).
+  void run_until(double t, std::uint64_t block, const std::function<void(double)>& progress);
   /// Processes events until `count` more collisions have happened, and brings every particle to
   /// the time of the last one.
   void run_collisions(std::uint64_t count);

@@ -124,6 +124,18 @@ void EventEngineCore<Derived>::run_until(double t) {
 }
 
 template <class Derived>
+void EventEngineCore<Derived>::run_until(double t, std::uint64_t block,
+                                         const std::function<void(double)>& progress) {
+  if (!(t >= time_))
+    throw Error(fmt::format("run_until({}) lies before the current time {}", t, time_), where_);
+  if (block > 0 && progress)
+    while (process(t, block) == block) progress(time_);
+  process(t, std::numeric_limits<std::uint64_t>::max());
+  time_ = t;
+  self().synchronise();
+}
+
+template <class Derived>
 void EventEngineCore<Derived>::run_collisions(std::uint64_t count) {
   process(std::numeric_limits<double>::infinity(), count);
   self().synchronise();

@@ -304,8 +304,9 @@ CompressionResult HardSphereMD::compress(const CompressionParams& params) {
     if (total_collisions_ - collisions_before > budget) {
       const double phi_now = packing_fraction();
       throw Error(fmt::format("compression stalled at packing fraction {:.4f} (target {}) after "
-                              "{} collisions: jammed?",
-                              phi_now, target, total_collisions_ - collisions_before),
+                              "{} collisions, the budget of {:.4g} per sphere: jammed?",
+                              phi_now, target, total_collisions_ - collisions_before,
+                              params.max_collisions_per_particle),
                   kWhere, "choose a lower target or a slower diameter_growth_rate");
     }
     // Growth heats the fluid; rescaling keeps the growth slow compared with thermal motion.
@@ -317,6 +318,7 @@ CompressionResult HardSphereMD::compress(const CompressionParams& params) {
     const double factor = std::sqrt(params.kT / temperature());
     for (auto& f : flight_) f.v *= factor;
     predict_all();
+    if (params.progress) params.progress((time_ - t_start) / (t_end - t_start));
   }
   time_ = t_end;
   synchronise();

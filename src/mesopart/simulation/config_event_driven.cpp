@@ -54,6 +54,11 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     t.forbid("edge", "it is used only with shape = \"cube\"");
   }
   const auto count = t.required<std::uint64_t>("count", Range::positive());
+  const auto n_bodies = static_cast<double>(count);
+  // Before anything of size `count` exists (the lattice, the inserted spheres, the engine).
+  require_indexable(t, "count", n_bodies);
+  require_memory(t, "count", n_bodies, memory_estimate::hard_bodies(n_bodies),
+                 fmt::format("the hard-{} engine", config.shape));
   if (t.has("mass") && t.has("density"))
     t.fail("density",
            fmt::format("give {} or {}, not both", t.key_path("mass"), t.key_path("density")));
@@ -61,6 +66,15 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
   const double kT = t.optional<double>("temperature", 1.0, Range::positive());
   const double phi = t.required<double>(
       "packing_fraction", cubes ? Range::open(0.0, 1.0) : Range::open_closed(0.0, 1.0));
+  if (cubes && phi > kMaxCubePackingFraction)
+    t.fail("packing_fraction",
+           fmt::format("{} = {} is above {}, the densest start hard cubes can run from: the "
+                       "aligned lattice leaves gaps of {:.2g} edges, too narrow for the contact "
+                       "search, and collisions grow as 1/gap",
+                       t.key_path("packing_fraction"), phi, kMaxCubePackingFraction,
+                       1.0 / std::cbrt(phi) - 1.0),
+           fmt::format("start at {} or below (a sample comes every few seconds there)",
+                       kMaxCubePackingFraction));
   EventDrivenSchedule& s = config.schedule;
   s.equilibrate = t.optional<double>("equilibrate", 0.0, Range::non_negative());
   s.duration = t.required<double>("time", Range::positive());
@@ -69,6 +83,24 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     t.fail("sample_every",
            fmt::format("{} = {} is longer than the run ({} = {})", t.key_path("sample_every"),
                        s.sample_every, t.key_path("time"), s.duration));
+
+  // Refuses what cannot finish, before the engine is built; warns of what takes long.
+  auto check_work = [&] {
+    const EventWork& w = config.work;
+    const bool growth =
+        w.compression_collisions >= std::max(w.equilibration_collisions, w.run_collisions);
+    const char* key = growth                                          ? "growth_rate"
+                      : w.equilibration_collisions > w.run_collisions ? "equilibrate"
+                                                                      : "time";
+    const std::string hint = fmt::format(
+        "the estimate is {} bodies x {:.3g} collisions per body per unit time (Enskog/free-volume "
+        "rate at packing fraction {}, temperature {}: rate ~ sqrt(kT/m) / size) x the time{}; "
+        "lower count, time, equilibrate or temperature, or raise the mass or size",
+        count, w.run_collisions > 0 ? 2.0 * w.run_collisions / (n_bodies * s.duration) : 0.0, phi,
+        kT, growth ? ", mostly the compression: raise growth_rate" : "");
+    const std::string warning = check_event_work(t, key, w, hint);
+    if (!warning.empty()) config.warnings.push_back(warning);
+  };
 
   if (cubes) {
     const double edge = t.optional<double>("edge", 1.0, Range::positive());
@@ -82,10 +114,16 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
     LatticeStartParams params;
     const auto density = t.find<double>("density", Range::positive());
     params.mass = density ? *density * edge * edge * edge : mass;
+    // Collisions per cube and time from Z fitted to this engine (run_bounds.hpp).
+    const double rate = collision_rate_per_body(hard_cube_z(phi), kT, params.mass, edge);
+    config.work.collisions_per_second = cube_collisions_per_second(phi);
+    config.work.equilibration_collisions = 0.5 * n_bodies * rate * s.equilibrate;
+    config.work.run_collisions = 0.5 * n_bodies * rate * s.duration;
     params.bodies_per_axis = n;
     params.packing_fraction = phi;
     params.kT = kT;
     params.seed = seed;
+    check_work();
     config.simulation = located(t.where("count"), [&] {
       return std::make_unique<EventDrivenSimulation>(HardPolyhedronMD::cube_lattice(edge, params),
                                                      edge);
@@ -115,6 +153,58 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
              fmt::format("{} = {} exceeds the target {} = {}: growth only compresses",
                          t.key_path("start_packing_fraction"), start_phi,
                          t.key_path("packing_fraction"), phi));
+    // The work estimate's inputs: the mean diameter and mass at the final size.
+    const double phi_max = monodisperse ? kMonodisperseMaxPackingFraction : 1.0;
+    const double diameter = 2.0 * std::cbrt(final_radii.mean_radius_cubed());
+    const double sphere_mass =
+        density ? *density * (4.0 / 3.0) * std::numbers::pi * final_radii.mean_radius_cubed()
+                : mass;
+    const double largest_start_radius =
+        std::cbrt(start_phi / phi) * (final_radii.kind == RadiusDistribution::Kind::bidisperse
+                                          ? std::max(final_radii.radius, final_radii.large_radius)
+                                          : 0.5 * diameter);
+    const double rate =
+        collision_rate_per_body(hard_sphere_z(phi, phi_max), kT, sphere_mass, diameter);
+    config.work.collisions_per_second = kSphereCollisionsPerSecond;
+    config.work.equilibration_collisions = 0.5 * n_bodies * rate * s.equilibrate;
+    config.work.run_collisions = 0.5 * n_bodies * rate * s.duration;
+    if (start_phi < phi) {
+      CompressionParams c;
+      c.target_packing_fraction = phi;
+      c.kT = kT;
+      c.diameter_growth_rate = t.optional<double>("growth_rate", 0.1, Range::positive());
+      const double thermal_speed = std::sqrt(kT / sphere_mass);
+      if (c.diameter_growth_rate > kMaxGrowthRateThermal * thermal_speed)
+        t.fail("growth_rate",
+               fmt::format("{} = {} is {:.3g} times the thermal speed sqrt(kT/m) = {:.4g}: the "
+                           "spheres would grow into one another faster than they move apart, "
+                           "jam, and the compression would never finish",
+                           t.key_path("growth_rate"), c.diameter_growth_rate,
+                           c.diameter_growth_rate / thermal_speed, thermal_speed),
+               fmt::format("use at most {} sqrt(kT/m) = {:.4g}; 0.1 sqrt(kT/m) is quick and "
+                           "gives a relaxed fluid below freezing",
+                           kMaxGrowthRateThermal, kMaxGrowthRateThermal * thermal_speed));
+      // Collisions of the growth: the rate at the packing fraction and diameter of each moment,
+      // integrated over the growth time (the diameters grow linearly in time).
+      const double scale = std::cbrt(phi / start_phi);
+      const double gamma = c.diameter_growth_rate / (2.0 * largest_start_radius);
+      constexpr int kSteps = 256;
+      double collisions = 0.0;
+      for (int k = 0; k < kSteps; ++k) {
+        const double g = 1.0 + (scale - 1.0) * (k + 0.5) / kSteps;  // diameter / start diameter
+        const double rate_now = collision_rate_per_body(
+            hard_sphere_z(start_phi * g * g * g, phi_max), kT, sphere_mass, diameter / scale * g);
+        collisions += 0.5 * n_bodies * rate_now * ((scale - 1.0) / kSteps) / gamma;
+      }
+      config.work.compression_collisions = collisions;
+      // A compression far beyond its estimate has jammed: stop it there (see run_bounds.hpp).
+      c.max_collisions_per_particle = std::max(
+          kMinCompressionCollisionsPerBody, kCompressionBudgetFactor * collisions / n_bodies);
+      config.compression = c;
+    } else {
+      t.forbid("growth_rate", "the spheres start at their packing fraction: nothing grows");
+    }
+    check_work();
     System system;
     system.seed = seed;
     const double length =
@@ -149,15 +239,6 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
       assign_maxwell_boltzmann(system.particles, kT, seed, 3);
       return 0;
     });
-    if (start_phi < phi) {
-      CompressionParams c;
-      c.target_packing_fraction = phi;
-      c.kT = kT;
-      c.diameter_growth_rate = t.optional<double>("growth_rate", 0.1, Range::positive());
-      config.compression = c;
-    } else {
-      t.forbid("growth_rate", "the spheres start at their packing fraction: nothing grows");
-    }
     config.simulation =
         located(t.where("count"), [&] { return std::make_unique<EventDrivenSimulation>(system); });
     s.rdf_length = 2.0 * final_radii.radius;

@@ -6,9 +6,11 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "mesopart/simulation/config.hpp"
 #include "mesopart/simulation/event_driven_simulation.hpp"
+#include "mesopart/simulation/run_bounds.hpp"
 
 namespace mesopart {
 
@@ -20,6 +22,10 @@ struct EventDrivenConfig {
   std::optional<CompressionParams> compression;
   std::string shape;  ///< "sphere" or "cube"
   std::string output_directory;
+  /// The estimated collisions of compression, equilibration and run (run_bounds.hpp), and the
+  /// warning when they take long (empty otherwise); the builder refuses what cannot finish.
+  EventWork work;
+  std::vector<std::string> warnings;
 };
 
 /// True when the input file has an [event_driven] table (Error for an unreadable file).

@@ -248,7 +248,8 @@ void EventDrivenSimulation::load_state(const std::vector<unsigned char>& payload
 
 EventDrivenSample EventDrivenSimulation::run(
     const EventDrivenSchedule& schedule,
-    const std::function<void(std::uint64_t, std::uint64_t)>& progress) {
+    const std::function<void(std::uint64_t, std::uint64_t)>& progress,
+    const std::function<void(double)>& equilibration_progress) {
   if (!(schedule.sample_every > 0) || !(schedule.duration > 0) || !(schedule.equilibrate >= 0))
     throw Error(
         "the event-driven schedule needs duration > 0, sample_every > 0 and "
@@ -282,7 +283,18 @@ EventDrivenSample EventDrivenSimulation::run(
                               p.sample, samples),
                   p.source, "raise [event_driven] time or --steps");
   } else {
-    if (schedule.equilibrate > 0) run_until(time() + schedule.equilibrate);
+    if (schedule.equilibrate > 0) {
+      const double t0 = time(), t_end = t0 + schedule.equilibrate;
+      std::function<void(double)> report;
+      if (equilibration_progress)
+        report = [&](double now) { equilibration_progress((now - t0) / schedule.equilibrate); };
+      // Progress every N collisions: the events are those of one run_until(t_end).
+      if (cubes_)
+        cubes_->run_until(t_end, size(), report);
+      else
+        spheres_->run_until(t_end, size(), report);
+      if (equilibration_progress) equilibration_progress(1.0);
+    }
     reset_statistics();
   }
 

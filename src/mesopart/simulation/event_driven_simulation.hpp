@@ -87,9 +87,12 @@ class EventDrivenSimulation {
 
   /// Runs the schedule, writing its files (and checkpoints, when the schedule asks); after
   /// load_state it continues the checkpointed run instead. `progress(done, total)` after every
-  /// sample (done counts from the start of the whole run). Returns the last sample.
+  /// sample (done counts from the start of the whole run); `equilibration_progress(fraction)`
+  /// every N collisions of the equilibration (the run is the same with or without either).
+  /// Returns the last sample.
   EventDrivenSample run(const EventDrivenSchedule& schedule,
-                        const std::function<void(std::uint64_t, std::uint64_t)>& progress = {});
+                        const std::function<void(std::uint64_t, std::uint64_t)>& progress = {},
+                        const std::function<void(double)>& equilibration_progress = {});
 
   /// The Einstein fit of the last run() with an msd_fit window, if it could be made.
   const std::optional<DiffusionFit>& diffusion() const { return diffusion_; }
