@@ -7,6 +7,8 @@
 
 #include "mesopart/bodies/rigid_bodies.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/interactions/dpd_thermostat.hpp"
+#include "mesopart/interactions/registry.hpp"
 #include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/io/system_state.hpp"
 #include "mesopart/particles/kinetic.hpp"
@@ -217,6 +219,35 @@ void Simulation::check_kicks() const {
           nearest = a_is_i ? source(b) : a;
         }
       }
+    // DPD beads overlap by design (soft repulsion), so a kick that large is a time step too
+    // large for the conservative force or the thermostat's random force, not an overlap.
+    if (const std::vector<DpdThermostat*> dpd = dpd_thermostats(interactions_); !dpd.empty()) {
+      double a_max = 0.0, gamma_max = 0.0;
+      for (const DpdThermostat* t : dpd)
+        for (int a = 0; a < t->params().n_species(); ++a)
+          for (int b = 0; b < t->params().n_species(); ++b) {
+            a_max = std::max(a_max, t->params()(a, b).a);
+            gamma_max = std::max(gamma_max, t->params()(a, b).gamma);
+          }
+      // Groot & Warren (1997): dt = 0.04-0.06 at a = 25, rho = 3, gamma = 4.5 (m = kT = 1);
+      // the stable dt falls as 1/sqrt(a) for a stiffer repulsion (its frequency) and as 1/gamma
+      // for a stronger friction (gamma dt / m must stay small).
+      const double a_ref = std::max(a_max > 0 ? a_max : 25.0, 25.0);
+      double dt_safe = 0.04 * std::sqrt(25.0 / a_ref);
+      if (gamma_max > 0) dt_safe = std::min(dt_safe, 0.2 * p.mass[i] / gamma_max);
+      throw Error(
+          fmt::format("dt = {} is too large for DPD: the conservative and random forces on "
+                      "particle tag {} ({:.4g}) would move it {:.4g} in one step, more than {} of "
+                      "the skin {}",
+                      system_.dt, p.tag[i], norm(p.f[i]), kick, max_kick_fraction_, list_.skin()),
+          fmt::format("step {}", system_.step),
+          fmt::format("use dt <= {:.3g} (Groot & Warren: dt <= 0.04-0.06 for a = 25, rho = 3; "
+                      "here {}, gamma = {:.4g}); [minimize] does not help: DPD beads overlap "
+                      "by design",
+                      dt_safe,
+                      a_max > 0 ? fmt::format("a = {:.4g}", a_max) : std::string("a taken as 25"),
+                      gamma_max));
+    }
     const std::string pair =
         nearest != i ? fmt::format("particles tag {} and tag {} overlap (distance {:.4g}); ",
                                    p.tag[i], p.tag[nearest], std::sqrt(best))
