@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <vector>
 
 #include "config_test_util.hpp"
 #include "mesopart/simulation/config_event_driven.hpp"
@@ -192,4 +193,98 @@ TEST(ConfigEventDriven, BadInputsNameTheKey) {
                "sample_every = 5.0", "event_driven.sample_every", "longer than the run");
   expect_error(replace_first(kSpheres, "fit_end = 2.0", ""), "fit_start",
                "event_driven.msd.fit_start", "give both");
+  // Bounds on the work: each of these used to run for ever.
+  expect_error(
+      replace_first(kSpheres, "temperature = 1.0", "temperature = 1.0\ngrowth_rate = 1e12"),
+      "growth_rate = 1e12", "event_driven.growth_rate", "times the thermal speed");
+  expect_error(
+      replace_first(kSpheres, "temperature = 1.0", "temperature = 1.0\ngrowth_rate = 1e-12"),
+      "growth_rate = 1e-12", "event_driven.growth_rate", "cannot finish");
+  const std::string dense_cubes =
+      replace_first(replace_first(replace_first(kSpheres, "shape = \"sphere\"", "shape = \"cube\""),
+                                  "count = 200", "count = 216"),
+                    "packing_fraction = 0.35", "packing_fraction = 0.995");
+  expect_error(dense_cubes, "packing_fraction = 0.995", "event_driven.packing_fraction",
+               "above 0.99");
+}
+
+// ---- bounds on the work (run_bounds.hpp) ----
+
+TEST(ConfigEventDriven, TheCollisionEstimateMatchesTheRunWithinAFactorOfTwo) {
+  // The estimate that refuses endless runs must be the right order: compare it with the
+  // collisions the engines really make (spheres at 0.35 after growth, cubes melting at 0.3).
+  EventDrivenConfig spheres = build_text(kSpheres);
+  spheres.simulation->compress(*spheres.compression);
+  const std::uint64_t before = spheres.simulation->spheres()->total_collisions();
+  spheres.simulation->run(spheres.schedule);
+  const auto made = static_cast<double>(spheres.simulation->spheres()->total_collisions() - before);
+  EXPECT_GT(spheres.work.run_collisions, made / 2) << made;
+  EXPECT_LT(spheres.work.run_collisions, made * 2) << made;
+  EXPECT_GT(spheres.work.compression_collisions, 0.0);
+
+  const std::string cubes_text = R"([event_driven]
+shape = "cube"
+count = 125
+packing_fraction = 0.3
+equilibrate = 0.5
+time = 1.0
+sample_every = 0.5
+)";
+  EventDrivenConfig cubes = build_text(cubes_text);
+  cubes.simulation->run(cubes.schedule);
+  const auto cube_made = static_cast<double>(cubes.simulation->cubes()->total_collisions());
+  EXPECT_GT(cubes.work.equilibration_collisions + cubes.work.run_collisions, cube_made / 2)
+      << cube_made;
+  EXPECT_LT(cubes.work.equilibration_collisions + cubes.work.run_collisions, cube_made * 2)
+      << cube_made;
+  EXPECT_TRUE(spheres.warnings.empty());
+  EXPECT_TRUE(cubes.warnings.empty());
+}
+
+TEST(ConfigEventDriven, ALongRunWarnsWithTheEstimateAndAnEndlessOneIsRefused) {
+  // 200 spheres at 0.35 make ~14 collisions per sphere and unit time: t = 1e6 is ~1.4e9
+  // collisions, about 2 h at the nominal cost (over kWarnAboveSeconds); t = 1e9 is months.
+  const std::string long_run = replace_first(kSpheres, "time = 2.0", "time = 1e6");
+  const EventDrivenConfig config = build_text(long_run);
+  ASSERT_EQ(config.warnings.size(), 1u);
+  EXPECT_NE(config.warnings[0].find(at_line(long_run, "time = 1e6", "event_driven.time")),
+            std::string::npos)
+      << config.warnings[0];
+  EXPECT_NE(config.warnings[0].find("collisions"), std::string::npos) << config.warnings[0];
+  EXPECT_GT(config.work.seconds(), kWarnAboveSeconds);
+
+  const std::string endless = replace_first(kSpheres, "time = 2.0", "time = 1e9");
+  const Error e = caught([&] { build_text(endless); });
+  EXPECT_EQ(e.where(), at_line(endless, "time = 1e9", "event_driven.time"));
+  EXPECT_NE(e.message().find("cannot finish"), std::string::npos) << e.what();
+  // The time scales as 1/sqrt(kT): a hot run of the same length is refused as well.
+  const std::string hot = replace_first(replace_first(kSpheres, "time = 2.0", "time = 1e3"),
+                                        "temperature = 1.0", "temperature = 1e12");
+  EXPECT_NE(caught([&] { build_text(hot); }).message().find("cannot finish"), std::string::npos);
+}
+
+TEST(ConfigEventDriven, ProgressCallbacksDoNotChangeTheRun) {
+  // The compression and equilibration report progress between blocks of collisions; the
+  // blocks cut the loop, not the events, so the run is bit for bit the one without them.
+  const std::string text = replace_first(kSpheres, "time = 2.0", "equilibrate = 1.0\ntime = 2.0");
+  EventDrivenConfig plain = build_text(text);
+  plain.simulation->compress(*plain.compression);
+  const EventDrivenSample a = plain.simulation->run(plain.schedule);
+
+  EventDrivenConfig watched = build_text(text);
+  CompressionParams params = *watched.compression;
+  std::vector<double> growth, equilibration;
+  params.progress = [&](double f) { growth.push_back(f); };
+  watched.simulation->compress(params);
+  const EventDrivenSample b =
+      watched.simulation->run(watched.schedule, {}, [&](double f) { equilibration.push_back(f); });
+  EXPECT_GT(growth.size(), 2u);
+  EXPECT_GT(equilibration.size(), 2u);
+  for (std::size_t k = 1; k < equilibration.size(); ++k)
+    EXPECT_GE(equilibration[k], equilibration[k - 1]);
+  EXPECT_EQ(equilibration.back(), 1.0);
+  EXPECT_EQ(a.time, b.time);
+  EXPECT_EQ(a.collisions, b.collisions);
+  EXPECT_EQ(a.compressibility_factor, b.compressibility_factor);
+  EXPECT_EQ(plain.simulation->unwrapped_centres(), watched.simulation->unwrapped_centres());
 }
