@@ -55,7 +55,7 @@ struct CompressionParams {
   double max_collisions_per_particle = 1e5;
   /// Called after every rescaling block with the fraction (0..1) of the growth time done, for
   /// a progress line; it only reads, so the compression is the same with or without it.
-  std::function<void(double)> progress;
+  std::function<void(double)> progress = {};
 };
 
 struct CompressionResult {
