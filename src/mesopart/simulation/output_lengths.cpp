@@ -1,5 +1,8 @@
 #include "mesopart/simulation/output_lengths.hpp"
 
+#include <filesystem>
+#include <map>
+
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
@@ -7,13 +10,25 @@
 
 namespace mesopart {
 
+namespace {
+
+/// What names a file across a resume: its writer and its file name.
+std::string entry_key(const Observer& o, const OutputFile& file) {
+  return o.name() + "/" + std::filesystem::path(file.path()).filename().string();
+}
+
+}  // namespace
+
 void save_output_lengths(ByteWriter& w, const std::vector<std::unique_ptr<Observer>>& observers) {
   w.put(kOutputLengthsTag);
-  for (const auto& o : observers) {
-    const std::vector<OutputFile*> files = o->appended_files();
-    w.put<std::uint64_t>(files.size());
-    for (OutputFile* file : files) w.put<std::uint64_t>(file->sync());
-  }
+  std::uint64_t n = 0;
+  for (const auto& o : observers) n += o->appended_files().size();
+  w.put<std::uint64_t>(n);
+  for (const auto& o : observers)
+    for (OutputFile* file : o->appended_files()) {
+      w.put_string(entry_key(*o, *file));
+      w.put<std::uint64_t>(file->sync());
+    }
 }
 
 void load_output_lengths(ByteReader& r, const std::vector<std::unique_ptr<Observer>>& observers,
@@ -22,21 +37,19 @@ void load_output_lengths(ByteReader& r, const std::vector<std::unique_ptr<Observ
   if (r.get<std::uint32_t>() != kOutputLengthsTag)
     throw Error("the checkpoint's output-file record is damaged", source);
   // Read the whole record first: a refused checkpoint sets no file's length.
-  std::vector<std::vector<std::uint64_t>> lengths;
-  for (const auto& o : observers) {
-    const std::vector<OutputFile*> files = o->appended_files();
-    const auto n = r.get<std::uint64_t>();
-    if (n != files.size())
-      throw Error(fmt::format("the checkpoint's '{}' output wrote {} files, this input's {}",
-                              o->name(), n, files.size()),
-                  source, "resume with the input file that wrote the checkpoint");
-    lengths.emplace_back();
-    for (std::uint64_t k = 0; k < n; ++k) lengths.back().push_back(r.get<std::uint64_t>());
+  const auto n = r.get<std::uint64_t>();
+  if (n > 1000000) throw Error("the checkpoint's output-file record is damaged", source);
+  std::map<std::string, std::uint64_t> lengths;
+  for (std::uint64_t k = 0; k < n; ++k) {
+    std::string key = r.get_string();
+    const auto length = r.get<std::uint64_t>();
+    if (!lengths.emplace(std::move(key), length).second)
+      throw Error("the checkpoint's output-file record names a file twice", source);
   }
-  for (std::size_t k = 0; k < observers.size(); ++k) {
-    const std::vector<OutputFile*> files = observers[k]->appended_files();
-    for (std::size_t f = 0; f < files.size(); ++f) files[f]->resume_at(lengths[k][f], source);
-  }
+  for (const auto& o : observers)
+    for (OutputFile* file : o->appended_files())
+      if (auto it = lengths.find(entry_key(*o, *file)); it != lengths.end())
+        file->resume_at(it->second, source);
 }
 
 }  // namespace mesopart

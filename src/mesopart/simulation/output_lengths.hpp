@@ -1,9 +1,12 @@
 // The checkpoint record of the output files' lengths (a step-based run's; the event-driven run
-// keeps its two lengths in its own payload). Written after the observers' states: for every
-// observer in order, the number of files it appends to and the length of each at the
-// checkpoint, after OutputFile::sync put them on the disk. A resume hands each file its length
+// keeps its two lengths in its own payload). Written after the observers' states: one entry per
+// file an observer appends to, named by the observer and the file's name (not its directory:
+// a run split over two output directories writes the same checkpoints), with its length at the
+// checkpoint, after OutputFile::sync put it on the disk. A resume hands each file its length
 // (OutputFile::resume_at), and the file is cut back to it before the resumed run appends.
-// Paths are not stored: a run split over two output directories writes the same checkpoints.
+// Entries are matched by name because a resume may add or drop stateless writers ([output] is
+// run control, checkpoint_fingerprint.hpp): a writer the checkpoint does not know appends to its
+// file as it finds it, and the entries of dropped writers are ignored.
 #pragma once
 #include <cstdint>
 #include <memory>
@@ -23,7 +26,7 @@ void save_output_lengths(ByteWriter& w, const std::vector<std::unique_ptr<Observ
 
 /// Reads the record and gives every file its length. A checkpoint written before the record
 /// existed ends where it would start: then nothing is read and the files are appended to as
-/// they are. Throws Error when the record lists other files than the observers have.
+/// they are. Throws Error when the record is damaged.
 void load_output_lengths(ByteReader& r, const std::vector<std::unique_ptr<Observer>>& observers,
                          const std::string& source);
 

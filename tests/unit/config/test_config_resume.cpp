@@ -100,7 +100,8 @@ RunConfig build_in(const std::string& text, const std::string& dir, bool resume)
   return build_from_toml_string(text, "in.toml", options);
 }
 
-/// The state of `text` after `steps` steps, as a checkpoint payload.
+/// The state of `text` after `steps` steps, as a checkpoint payload (its outputs in dir/a,
+/// where a resume must find them).
 std::vector<unsigned char> checkpoint_after(const std::string& text, std::uint64_t steps,
                                             const std::string& dir) {
   RunConfig a = build_in(text, dir + "/a", false);
@@ -117,7 +118,7 @@ bool same_bits(const Vec3& a, const Vec3& b) {
 TEST(ConfigResume, FrozenSpeciesStayFrozenAndKeepTheirPrescribedMotion) {
   const std::string dir = scratch_dir();
   const std::vector<unsigned char> state = checkpoint_after(kGranular, 10, dir);
-  RunConfig b = build_in(kGranular, dir + "/b", true);
+  RunConfig b = build_in(kGranular, dir + "/a", true);
   b.simulation->load_state(state);
   const Species& base = b.simulation->system().species[1];
   EXPECT_TRUE(base.frozen);
@@ -149,7 +150,7 @@ TEST(ConfigResume, FrozenSpeciesStayFrozenAndKeepTheirPrescribedMotion) {
 TEST(ConfigResume, AnotherParticleCountIsRefusedNamingBothCounts) {
   const std::string dir = scratch_dir();
   const std::vector<unsigned char> state = checkpoint_after(kFluid, 10, dir);
-  RunConfig b = build_in(replace_first(kFluid, "count = 108", "count = 256"), dir + "/b", true);
+  RunConfig b = build_in(replace_first(kFluid, "count = 108", "count = 256"), dir + "/a", true);
   const Error e = caught([&] { b.simulation->load_state(state); });
   EXPECT_EQ(e.where(), "checkpoint");
   EXPECT_NE(e.message().find("the checkpoint was written by another input"), std::string::npos)
@@ -169,7 +170,7 @@ TEST(ConfigResume, ASpeciesPropertyOrParameterThatDiffersIsRefused) {
   const std::string dir = scratch_dir();
   const std::vector<unsigned char> state = checkpoint_after(kFluid, 10, dir);
   {
-    RunConfig b = build_in(replace_first(kFluid, "mass = 1.0", "mass = 2.0"), dir + "/b", true);
+    RunConfig b = build_in(replace_first(kFluid, "mass = 1.0", "mass = 2.0"), dir + "/a", true);
     const Error e = caught([&] { b.simulation->load_state(state); });
     EXPECT_NE(e.message().find("species 'A' mass: 1 in the checkpoint, 2 in the input"),
               std::string::npos)
@@ -214,7 +215,7 @@ TEST(ConfigResume, RunControlMayChangeAndIsReported) {
   text = replace_first(text, "steps = 40", "steps = 80");
   text = replace_first(text, "[output.thermo]\nevery = 10", "[output.thermo]\nevery = 20");
   text += "[output.trajectory]\nevery = 10\n";
-  RunConfig b = build_in(text, dir + "/b", true);
+  RunConfig b = build_in(text, dir + "/a", true);
   ASSERT_NO_THROW(b.simulation->load_state(state));
   EXPECT_EQ(b.simulation->system().dt, 0.002);
   EXPECT_EQ(b.simulation->system().step, 10u);
@@ -228,7 +229,7 @@ TEST(ConfigResume, RunControlMayChangeAndIsReported) {
   EXPECT_EQ(b.simulation->system().step, 15u);
 
   // The same input reports nothing.
-  RunConfig c = build_in(kFluid, dir + "/c", true);
+  RunConfig c = build_in(kFluid, dir + "/a", true);
   c.simulation->load_state(state);
   EXPECT_TRUE(c.simulation->resume_notes().empty());
   EXPECT_EQ(c.simulation->system().dt, 0.004);
@@ -282,7 +283,7 @@ TEST(ConfigResume, AWriterWithStateMustStayAndStatelessOnesMayComeAndGo) {
   const std::vector<unsigned char> state = checkpoint_after(kGranular, 10, dir);
   {
     // The substrate writer keeps the reference gap of its strain column: it holds state.
-    RunConfig b = build_in(kGranular + "[output.substrates]\nevery = 5\n", dir + "/b", true);
+    RunConfig b = build_in(kGranular + "[output.substrates]\nevery = 5\n", dir + "/a", true);
     const Error e = caught([&] { b.simulation->load_state(state); });
     EXPECT_EQ(e.message(),
               "the checkpoint holds the state of the outputs/analyses none, the input makes "
@@ -292,7 +293,7 @@ TEST(ConfigResume, AWriterWithStateMustStayAndStatelessOnesMayComeAndGo) {
     // Thermo dropped, contacts added: both stateless.
     const std::string text =
         replace_first(kGranular, "[output.thermo]\nevery = 5\n", "[output.contacts]\nevery = 5\n");
-    RunConfig c = build_in(text, dir + "/c", true);
+    RunConfig c = build_in(text, dir + "/a", true);
     ASSERT_NO_THROW(c.simulation->load_state(state));
     EXPECT_EQ(c.simulation->resume_notes(),
               (std::vector<std::string>{
