@@ -65,6 +65,8 @@ if out="$("$bin" run "$work/other.toml" --output-dir "$work/other" --resume "$wo
 fi
 grep -q "particles: 2916 in the checkpoint, 2048 in the input" <<<"$out" || { echo "FAIL: $out"; exit 1; }
 sed -e 's/^dt = 0.002/dt = 0.001/' -e 's/^steps = 400/steps = 210/' "$work/in.toml" > "$work/dt.toml"
+# (a resume continues the checkpointing run's files: a copy of its directory)
+cp -r "$work/split" "$work/dt"
 "$bin" run "$work/dt.toml" --output-dir "$work/dt" --resume "$work/split/state_200.ckpt" -q 2> "$work/dt.log"
 grep -q "resume: dt = 0.001 from the input (checkpoint had 0.002)" "$work/dt.log" \
   || { echo "FAIL: no dt line"; cat "$work/dt.log"; exit 1; }
