@@ -1,5 +1,5 @@
 // Equation of state of the Groot-Warren DPD fluid (kT = 1, gamma = 4.5, r_c = 1, m = 1) against
-// the simulation values in /work/shared/REFERENCES.md: p = 23.64 at rho = 3, a = 25 and
+// the simulation values in ../shared/REFERENCES.md: p = 23.64 at rho = 3, a = 25 and
 // p = 41.54 at rho = 5 (Allen & Tildesley's DPD example tables; Shardlow 23.635(2) at
 // dt = 0.02). GW's fit p = rho kT + 0.101 a rho^2 gives 25.73 at rho = 3: a high-density
 // asymptote, not a target. The rho = 5 value belongs to GW's a = 75 kT / rho = 15, not a = 25:

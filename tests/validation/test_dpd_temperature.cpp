@@ -86,7 +86,7 @@ TEST(DpdTemperature, GrootWarrenLambda065AtDt004) {
 
 // ~7 s. The time-step error of plain velocity Verlet (lambda = 0.5), large enough at dt = 0.04
 // to be resolved well, falls with dt: 2.6% -> 0.9% -> 0.1% (about dt^1.6). At dt = 0.04 it
-// matches LAMMPS's 1.028 on the same system (/work/shared/peers/README.md), which integrates it
+// matches LAMMPS's 1.028 on the same system (../shared/peers/README.md), which integrates it
 // the same way (fix nve: the friction sees the half-kicked velocity).
 TEST(DpdTemperature, VelocityVerletErrorShrinksWithDt) {
   const MeanTemperature t04 = mean_temperature(groot_warren(0.5, 0.04, 50.0), "VV dt 0.04");

@@ -16,7 +16,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-# Published values (see /work/shared/REFERENCES.md "Packings").
+# Published values (see ../shared/REFERENCES.md "Packings").
 REFERENCES = {
     "frictionless": "phi 0.636-0.640 (random close packing), <Z> -> 6 without rattlers",
     "frictional": "mu = 0.5: phi ~ 0.59, <Z> ~ 4.6 (Silbert et al., PRE 65, 031304 (2002))",
