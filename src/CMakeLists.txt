@@ -3,6 +3,8 @@ file(GLOB_RECURSE MESOPART_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 add_library(mesopart STATIC ${MESOPART_SOURCES})
 target_include_directories(mesopart PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(mesopart PUBLIC fmt::fmt tomlplusplus::tomlplusplus)
+# Eigen (header-only) is used inside .cpp files only: the sparse solve of fibres/fibre_conductance.
+target_link_libraries(mesopart PRIVATE Eigen3::Eigen)
 if(MESOPART_OPENMP)
   target_link_libraries(mesopart PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(mesopart PUBLIC MESOPART_HAVE_OPENMP=1)

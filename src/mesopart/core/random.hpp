@@ -21,6 +21,7 @@ enum class StreamId : std::uint64_t {
   shape_sampling = 6,
   body_orientation = 7,
   body_velocities = 8,
+  fibre_generation = 9,  // fibres/fibre_generation: positions, axes, lengths
 };
 
 class CounterRng {
