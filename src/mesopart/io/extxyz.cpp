@@ -252,7 +252,9 @@ std::vector<double> parse_numbers(const KeyValue& kv, std::size_t expected,
 }
 
 /// What a Properties column means to us.
-enum class Role { id, species, pos, velo, radius, mass, image, omega, momenta, species_name, other };
+enum class Role {
+  id, species, pos, velo, radius, mass, image, omega, momenta, species_name, body, other
+};
 constexpr std::size_t kRoles = static_cast<std::size_t>(Role::other);
 
 struct Column {
@@ -279,6 +281,7 @@ Role role_of(const std::string& name) {
   if (n == "omega" || n == "angular_velocity" || n == "angular_velocities") return Role::omega;
   if (n == "momenta" || n == "momentum") return Role::momenta;  // ASE's name: m v
   if (n == "species_name") return Role::species_name;
+  if (n == "body") return Role::body;
   return Role::other;
 }
 
@@ -345,7 +348,7 @@ Layout parse_properties(const std::string& text, const std::string& where) {
     int n_cols;
   };
   const Expect expect[kRoles] = {{"I", 1}, {"SI", 1}, {"R", 3}, {"R", 3}, {"R", 1}, {"R", 1},
-                                 {"I", 3}, {"R", 3}, {"R", 3}, {"S", 1}};
+                                 {"I", 3}, {"R", 3}, {"R", 3}, {"S", 1}, {"I", 1}};
   for (std::size_t index = 0; index < layout.columns.size(); ++index) {
     const Column& c = layout.columns[index];
     if (c.role == Role::other) continue;
@@ -484,6 +487,7 @@ bool ExtxyzReader::next(Frame& frame) {
   frame.has_omega = column_of(Role::omega) != nullptr;
   frame.has_momenta = column_of(Role::momenta) != nullptr;
   frame.has_species_name = column_of(Role::species_name) != nullptr;
+  frame.has_body = column_of(Role::body) != nullptr;
   frame.where = where();
   frame.other_columns.clear();
   for (const Column& c : layout.columns)
@@ -497,6 +501,7 @@ bool ExtxyzReader::next(Frame& frame) {
   frame.radius.clear();
   frame.mass.clear();
   frame.image.clear();
+  frame.body.clear();
   // A corrupt count must not trigger a huge allocation before the lines prove it.
   const std::size_t reserve = static_cast<std::size_t>(std::min<std::uint64_t>(n_atoms, 1u << 20));
   frame.species.reserve(reserve);
@@ -563,6 +568,7 @@ bool ExtxyzReader::next(Frame& frame) {
     if (frame.has_mass) frame.mass.push_back(real(*column_of(Role::mass), 0));
     if (frame.has_omega) frame.omega.push_back(vec3(*column_of(Role::omega)));
     if (frame.has_momenta) frame.momenta.push_back(vec3(*column_of(Role::momenta)));
+    if (frame.has_body) frame.body.push_back(integer(*column_of(Role::body), 0));
     if (frame.has_image) {
       const Column& c = *column_of(Role::image);
       Image img{};

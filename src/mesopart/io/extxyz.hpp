@@ -55,8 +55,11 @@ struct Frame {
   std::vector<Image> image;
   std::vector<Vec3> omega;    ///< angular velocity (omega:R:3)
   std::vector<Vec3> momenta;  ///< ASE's momenta:R:3, m v
+  /// mesopart's body:I:1, the rigid body each sphere belongs to (-1: a free particle). Read for
+  /// the body-level analyses of a trajectory (fibre networks); system_from_frame ignores it.
+  std::vector<std::int64_t> body;
   bool has_velocity = false, has_radius = false, has_mass = false, has_image = false,
-       has_id = false, has_omega = false, has_momenta = false;
+       has_id = false, has_omega = false, has_momenta = false, has_body = false;
   /// `species` holds the species_name column (mesopart's own files), not the species column
   /// (which then holds element symbols).
   bool has_species_name = false;
@@ -68,7 +71,7 @@ struct Frame {
 
 /// Reads the frames of an extxyz file one by one. Columns may come in any order and of types
 /// S/R/I/L; species (also named element/symbol/symbols/type/atom_types) and pos are required;
-/// id, velo, radius, mass (or masses), image (or OVITO's map_shift), omega, momenta and
+/// id, velo, radius, mass (or masses), image (or OVITO's map_shift), omega, momenta, body and
 /// species_name are used when present; other columns are checked against their type, named in
 /// Frame::other_columns and skipped. A missing pbc means
 /// periodic; a missing Lattice is an error. Only orthorhombic lattices are accepted. Every

@@ -392,16 +392,19 @@ bool derived_column(const std::string& name) {
 /// `ignored` (ignore_columns).
 void check_columns_used(const TomlTable& t, const std::string& path, const Frame& frame,
                         const std::vector<std::string>& ignored) {
+  // The reader keeps the body column for trajectory analyses, but a System built from a frame
+  // does not use it: to this check it is unused.
+  std::vector<std::string> unused = frame.other_columns;
+  if (frame.has_body) unused.push_back("body");
   for (const std::string& name : ignored)
-    if (std::find(frame.other_columns.begin(), frame.other_columns.end(), name) ==
-        frame.other_columns.end())
+    if (std::find(unused.begin(), unused.end(), name) == unused.end())
       t.fail("ignore_columns",
              fmt::format("{} lists '{}', but '{}' has no such column that would be ignored",
                          t.key_path("ignore_columns"), name, path),
-             frame.other_columns.empty()
+             unused.empty()
                  ? std::string("the file has no unused columns: leave ignore_columns out")
-                 : fmt::format("its unused columns are {}", quoted(frame.other_columns)));
-  for (const std::string& name : frame.other_columns) {
+                 : fmt::format("its unused columns are {}", quoted(unused)));
+  for (const std::string& name : unused) {
     if (derived_column(name) ||
         std::find(ignored.begin(), ignored.end(), name) != ignored.end())
       continue;

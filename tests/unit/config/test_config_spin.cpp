@@ -197,3 +197,33 @@ number_density = 0.01)",
   const Error t = caught([&] { build_input(typo, options); });
   EXPECT_EQ(t.where(), at_line(typo, "ignore_columns", "particles.ignore_columns"));
 }
+
+TEST(ConfigSpin, FileBodyColumnIsRefusedUnlessIgnored) {
+  // The reader keeps the body column (for fibre analyses of trajectories); a file start must
+  // still refuse it, since particles read from a file are free spheres.
+  const std::string dir = scratch_dir();
+  const std::string file = (fs::path(dir) / "members.xyz").string();
+  {
+    std::ofstream out(file);
+    out << "2\nLattice=\"20 0 0 0 20 0 0 0 20\" Properties=species:S:1:pos:R:3:body:I:1 "
+           "pbc=\"T T T\"\n"
+           "grain 1 1 1 0\n"
+           "grain 5 5 5 0\n";
+  }
+  std::string text = replace_first(kSpinning, R"(source = "lattice"
+lattice = "sc"
+species = ["grain", "ball"]
+composition = [1.0, 1.0]
+count = 8
+number_density = 0.01)",
+                                   "source = \"file\"\nfile = \"" + file + "\"");
+  BuildOptions options;
+  options.output_directory = dir;
+  const Error e = caught([&] { build_input(text, options); });
+  EXPECT_NE(e.message().find("column 'body' of '" + file + "' is not used"), std::string::npos)
+      << e.what();
+  EXPECT_NE(e.message().find("body membership"), std::string::npos) << e.what();
+  const std::string ok =
+      replace_first(text, "source = \"file\"", "source = \"file\"\nignore_columns = [\"body\"]");
+  EXPECT_EQ(build_input(ok, options).simulation->system().particles.n_local(), 2u);
+}

@@ -469,12 +469,16 @@ TEST(Extxyz, RigidBodyMembersCarryTheBodyOrientationAsXyzw) {
       << text;
   EXPECT_NE(text.find("\n2 H 4 4 4 0 0 0 0.5 1 0 0 0 -1 0 0 0 0 0 0 1 bead\n"), std::string::npos)
       << text;
-  // The orientation column is not state a file start keeps: it is reported as unused.
+  // The orientation column is not state a file start keeps: it is reported as unused. The
+  // body column is read (for the fibre analyses of a trajectory); config.cpp's check of a file
+  // start still refuses it (tests/cli/cli_errors.sh).
   ScratchDir dir;
   ExtxyzReader reader(dir.write("bodies.xyz", text));
   Frame frame;
   ASSERT_TRUE(reader.next(frame));
-  EXPECT_EQ(frame.other_columns, (std::vector<std::string>{"body", "orientation"}));
+  EXPECT_EQ(frame.other_columns, (std::vector<std::string>{"orientation"}));
+  ASSERT_TRUE(frame.has_body);
+  EXPECT_EQ(frame.body, (std::vector<std::int64_t>{0, 0, -1}));
   EXPECT_EQ(frame.where, (dir.path() / "bodies.xyz").string() + ":2");
 }
 
