@@ -1,5 +1,6 @@
 // `mesopart analyze rdf TRAJ ...` and `mesopart analyze msd TRAJ ...`: the same analyses that
-// run on the fly, applied afterwards to an extended-XYZ trajectory.
+// run on the fly, applied afterwards to an extended-XYZ trajectory. The fibre analyses
+// (percolation, fibres) are in analyze_fibres_command.cpp.
 #include <fmt/format.h>
 
 #include <fstream>
@@ -123,7 +124,8 @@ int run_msd(const AnalyzeOptions& o) {
 
 Command add_analyze_command(CLI::App& app) {
   auto opt = std::make_shared<AnalyzeOptions>();
-  CLI::App* sub = app.add_subcommand("analyze", "Analyse a saved extended-XYZ trajectory");
+  CLI::App* sub = app.add_subcommand(
+      "analyze", "Analyse a saved extended-XYZ trajectory, or fibre networks (percolation)");
   sub->require_subcommand(1);
   auto common = [&](CLI::App* a, const std::string& default_out) {
     a->add_option("trajectory", opt->trajectory, "Extended-XYZ trajectory")->required();
@@ -147,7 +149,10 @@ Command add_analyze_command(CLI::App& app) {
   msd->add_option("--fit-end", opt->fit_end, "End of the Einstein fit window (time)");
   msd->add_flag("--keep-drift", opt->keep_drift, "Do not remove the centre-of-mass drift");
 
-  return [opt, rdf, msd]() -> int {
+  const Command fibres = add_fibre_analyses(sub);
+
+  return [opt, rdf, msd, fibres]() -> int {
+    if (const int rc = fibres(); rc >= 0) return rc;
     if (rdf->parsed()) return run_rdf(*opt);
     if (msd->parsed()) {
       if (opt->out == "rdf.csv") opt->out = "msd.csv";

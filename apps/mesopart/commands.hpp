@@ -11,5 +11,8 @@ using Command = std::function<int()>;
 Command add_run_command(CLI::App& app);
 Command add_analyze_command(CLI::App& app);
 Command add_shape_command(CLI::App& app);
+/// `analyze percolation` and `analyze fibres` under the analyze subcommand: the callback
+/// returns -1 when neither was chosen.
+Command add_fibre_analyses(CLI::App* analyze);
 
 }  // namespace mesopart::cli

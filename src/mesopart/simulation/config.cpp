@@ -1017,7 +1017,8 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
 /// 0, every 100), read again after the readers validated them.
 std::vector<AnalysisSchedule> analysis_schedules(const TomlTable& analysis) {
   std::vector<AnalysisSchedule> schedules;
-  for (const char* name : {"rdf", "msd", "granular", "body_rdf", "body_msd", "order"}) {
+  for (const char* name :
+       {"rdf", "msd", "granular", "body_rdf", "body_msd", "order", "fibre_network"}) {
     const TomlTable t = analysis.table(name);
     if (!t.present()) continue;
     AnalysisSchedule s;

@@ -10,6 +10,7 @@
 #include "mesopart/bodies/rigid_bodies.hpp"
 #include "mesopart/bodies/shape.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/fibres/fibre_generation.hpp"
 #include "mesopart/io/sphere_file.hpp"
 
 namespace mesopart {
@@ -110,6 +111,53 @@ struct BodyTable {
   std::string name;
 };
 
+/// placement = "random": rods placed one by one at random, each kept only where it overlaps no
+/// rod already placed (fibres/fibre_generation.hpp overlap_free_fibres, the spherocylinder that
+/// wraps each rod's spheres), with axes aligned, isotropic or Maier-Saupe of order `s2`.
+void add_rods_at_random(const TomlTable& t, const BodyTable& b, int type,
+                        const std::string& orientation, const Vec3& axis,
+                        const BodyLatticeOptions& options, System& system, std::size_t tables) {
+  if (tables != 1)
+    t.fail("placement",
+           fmt::format("{} = \"random\" needs the only [[body]] table ({} are given)",
+                       t.key_path("placement"), tables),
+           "place the other bodies on lattices, or give one body table");
+  double radius = b.shape.spheres.empty() ? 0.0 : b.shape.spheres.front().radius;
+  double lo = HUGE_VAL, hi = -HUGE_VAL;
+  for (const ShapeSphere& sphere : b.shape.spheres) {
+    if (std::hypot(sphere.offset.x, sphere.offset.y) > 1e-9 * b.shape.reference_length ||
+        std::abs(sphere.radius - radius) > 1e-12 * radius)
+      t.fail("placement",
+             fmt::format("{} = \"random\" places rods (spheres of one size on the body z axis); "
+                         "this shape is not one",
+                         t.key_path("placement")),
+             "use shape = \"rod\", or placement = \"lattice\"");
+    lo = std::min(lo, sphere.offset.z);
+    hi = std::max(hi, sphere.offset.z);
+  }
+  FibreRecipe recipe;
+  recipe.diameter = 2.0 * radius;
+  recipe.lengths = LengthDistribution::fixed(hi - lo + 2.0 * radius);
+  if (orientation == "aligned") {
+    recipe.orientations = OrientationDistribution::aligned(axis);
+  } else if (orientation == "random") {
+    recipe.orientations = OrientationDistribution::isotropic();
+  } else {
+    const double s2 = t.required<double>("s2", Range{-0.5, 1.0, false, false});
+    recipe.orientations = OrientationDistribution::maier_saupe(s2, axis);
+  }
+  // A region is a bounded box: the rods lie wholly inside it. Otherwise the system's box.
+  const bool region = t.has("region_lo") || t.has("region_hi");
+  const Box where = region ? Box(options.region_lo, options.region_hi, {false, false, false})
+                           : system.box;
+  const FibreSet rods = located(t.where("placement"), [&] {
+    return overlap_free_fibres(where, recipe, FibreAmount::of_count(b.count), system.seed, 0);
+  });
+  for (std::size_t k = 0; k < rods.size(); ++k)
+    add_body(system, b.shape, type, b.species, rods.centre[k], rotation_from_z(rods.axis[k]), {}, {},
+             system.particles.next_tag());
+}
+
 }  // namespace
 
 BodyParts add_bodies(const TomlTable& root, const std::optional<Box>& box,
@@ -190,15 +238,21 @@ BodyParts add_bodies(const TomlTable& root, const std::optional<Box>& box,
                            "[{}, {})",
                            options.region_lo[d], options.region_hi[d], "xyz"[d], system.box.lo()[d],
                            system.box.hi()[d]));
-    const std::string orientation =
-        t.optional_choice("orientation", "aligned", {"aligned", "random"});
+    const std::string placement = t.optional_choice("placement", "lattice", {"lattice", "random"});
+    const std::string orientation = t.optional_choice(
+        "orientation", "aligned",
+        placement == "random" ? std::vector<std::string>{"aligned", "random", "maier_saupe"}
+                              : std::vector<std::string>{"aligned", "random"});
+    if (orientation == "random")
+      t.forbid("axis", "it is the common axis (aligned) or the director (maier_saupe)");
+    if (orientation != "maier_saupe")
+      t.forbid("s2", "it is used only with orientation = \"maier_saupe\"");
+    const Vec3 axis = t.optional<Vec3>("axis", {0, 0, 1});
+    if (!(norm(axis) > 0))
+      t.fail("axis", fmt::format("{} must not be the zero vector", t.key_path("axis")));
     if (orientation == "random") {
-      t.forbid("axis", "it is used only with orientation = \"aligned\"");
       options.orientation = BodyOrientation::random;
     } else {
-      const Vec3 axis = t.optional<Vec3>("axis", {0, 0, 1});
-      if (!(norm(axis) > 0))
-        t.fail("axis", fmt::format("{} must not be the zero vector", t.key_path("axis")));
       options.alignment = rotation_from_z(axis);
     }
     options.seed = system.seed;
@@ -212,8 +266,12 @@ BodyParts add_bodies(const TomlTable& root, const std::optional<Box>& box,
       parts.kT = kT;
     }
     const int type = add_body_type(system.bodies, b.name, b.shape.reference_length);
-    located(t.where("count"),
-            [&] { return add_bodies_on_lattice(system, b.shape, type, b.species, options); });
+    if (placement == "lattice") {
+      located(t.where("count"),
+              [&] { return add_bodies_on_lattice(system, b.shape, type, b.species, options); });
+    } else {
+      add_rods_at_random(t, b, type, orientation, axis, options, system, tables.size());
+    }
     t.finish();
   }
   return parts;

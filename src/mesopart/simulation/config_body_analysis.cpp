@@ -13,7 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "mesopart/core/error.hpp"
+#include "mesopart/fibres/fibres_from_bodies.hpp"
 #include "mesopart/simulation/observers/body_observers.hpp"
+#include "mesopart/simulation/observers/fibre_observers.hpp"
 #include "mesopart/simulation/simulation.hpp"
 
 namespace mesopart {
@@ -147,6 +150,52 @@ void read_order(const TomlTable& t, const fs::path& out_dir, bool append, Simula
   t.finish();
 }
 
+void read_fibre_network(const TomlTable& t, const fs::path& out_dir, bool append,
+                        Simulation& sim) {
+  const System& system = sim.system();
+  require_bodies(t, system.bodies);
+  FibreNetworkSettings settings;
+  settings.every = t.optional<std::uint64_t>("every", 100, Range::positive());
+  settings.start = t.optional<std::uint64_t>("start", 0);
+  settings.types = read_types(t, system.bodies);
+  FibreNetworkTableSettings& table = settings.table;
+  table.delta = t.optional<double>("delta", 0.0, Range::non_negative());
+  table.conductance = t.optional<bool>("conductance", true);
+  const std::string axis = t.optional_choice("axis", "z", {"x", "y", "z"});
+  table.axis = axis[0] - 'x';
+  if (table.conductance) {
+    const std::string law = t.optional_choice("resistance", "constant", {"constant", "tunnelling"});
+    const double r0 = t.optional<double>("r0", 1.0, Range::positive());
+    double xi = 1.0;
+    if (law == "tunnelling")
+      xi = t.required<double>("xi", Range::positive());
+    else
+      t.forbid("xi", "it is the tunnelling length: used only with resistance = \"tunnelling\"");
+    table.resistor = resistor_model_from_names(law, r0, xi, t.path());
+  } else {
+    for (const char* key : {"resistance", "r0", "xi"})
+      t.forbid(key, "it is used only with conductance = true");
+  }
+  // The bodies must be rods, and the box longer than a rod plus delta: said now, at the keys,
+  // rather than at the first observed step.
+  const std::vector<int> types = resolve_body_types(system.bodies, settings.types, t.path());
+  try {
+    const FibreSet fibres = fibres_from_bodies(system, bodies_of_types(system.bodies, types),
+                                               t.path());
+    check_fibres(fibres, table.delta, t.path());
+  } catch (const Error& e) {
+    t.fail(e.message().find("delta") != std::string::npos ||
+                   e.message().find("periodic image") != std::string::npos
+               ? "delta"
+               : (t.has("types") ? "types" : "every"),
+           e.message(), e.hint());
+  }
+  const std::string file = t.optional<std::string>("file", "fibre_network.csv");
+  sim.add_observer(std::make_unique<FibreNetworkObserver>(output_path(out_dir, file), append,
+                                                          system.bodies, settings));
+  t.finish();
+}
+
 }  // namespace
 
 void read_body_analysis(const TomlTable& analysis, const fs::path& out_dir, bool append,
@@ -154,6 +203,8 @@ void read_body_analysis(const TomlTable& analysis, const fs::path& out_dir, bool
   if (const TomlTable t = analysis.table("body_rdf"); t.present()) read_body_rdf(t, out_dir, sim);
   if (const TomlTable t = analysis.table("body_msd"); t.present()) read_body_msd(t, out_dir, sim);
   if (const TomlTable t = analysis.table("order"); t.present()) read_order(t, out_dir, append, sim);
+  if (const TomlTable t = analysis.table("fibre_network"); t.present())
+    read_fibre_network(t, out_dir, append, sim);
 }
 
 }  // namespace mesopart
