@@ -20,12 +20,16 @@ namespace {
 constexpr const char* kWhere = "fibre generation";
 constexpr double kPi = std::numbers::pi;
 
-bool finite_positive(double v) { return v > 0.0 && std::isfinite(v); }
+bool finite_positive(double v) {
+  return v > 0.0 && std::isfinite(v);
+}
 
 // The last word of the counter names what a draw is for, so the length, the axis and the
 // centre attempts of fibre k are independent streams that no other fibre's draws can shift.
 constexpr std::uint64_t kLengthDraw = 0, kAxisDraw = 1, kCentreDraw = 2;
-constexpr std::uint64_t centre_draw(std::uint64_t attempt) { return kCentreDraw + 4 * attempt; }
+constexpr std::uint64_t centre_draw(std::uint64_t attempt) {
+  return kCentreDraw + 4 * attempt;
+}
 
 CounterRng fibre_rng(std::uint64_t seed, std::uint64_t realisation, std::uint64_t k,
                      std::uint64_t purpose) {
@@ -140,9 +144,9 @@ Vec3 axis_at(const Vec3& n, double c, CounterRng& rng) {
 Vec3 unit_director(const Vec3& director) {
   const double length = norm(director);
   if (!finite_positive(length))
-    throw Error(fmt::format("director ({}, {}, {}) has no direction", director.x, director.y,
-                            director.z),
-                kWhere, "give the director as a non-zero vector, e.g. [0, 0, 1]");
+    throw Error(
+        fmt::format("director ({}, {}, {}) has no direction", director.x, director.y, director.z),
+        kWhere, "give the director as a non-zero vector, e.g. [0, 0, 1]");
   return director / length;
 }
 
@@ -156,7 +160,9 @@ LogNormal lognormal_parameters(double mean, double sd) {
   return {std::log(mean) - 0.5 * s2, std::sqrt(s2)};
 }
 /// P(Z >= t) for a standard normal Z.
-double upper_tail(double t) { return 0.5 * std::erfc(t / std::numbers::sqrt2); }
+double upper_tail(double t) {
+  return 0.5 * std::erfc(t / std::numbers::sqrt2);
+}
 
 // ---------------------------------------------------------------------------------------------
 // The overlap search of the insertion: a uniform grid over the box with cells of at least
@@ -338,8 +344,10 @@ std::size_t requested_count(const Box& box, const FibreRecipe& recipe, const Fib
 
 double maier_saupe_s2(double kappa) {
   if (std::isnan(kappa)) throw Error("Maier-Saupe kappa is NaN", kWhere);
-  if (kappa == std::numeric_limits<double>::infinity()) return 1.0;
-  if (kappa == -std::numeric_limits<double>::infinity()) return -0.5;
+  // Beyond 1e300 the limits are exact in double (1 - 1/kappa rounds to 1), and 1.5 kappa
+  // could overflow.
+  if (kappa > 1e300) return 1.0;
+  if (kappa < -1e300) return -0.5;
   return 1.5 * mean_x2(1.5 * kappa) - 0.5;
 }
 
@@ -393,7 +401,9 @@ double cone_angle_for_s2(double s2) {
   return std::acos(0.5 * (std::sqrt(1.0 + 8.0 * s2) - 1.0));
 }
 
-OrientationDistribution OrientationDistribution::isotropic() { return {}; }
+OrientationDistribution OrientationDistribution::isotropic() {
+  return {};
+}
 
 OrientationDistribution OrientationDistribution::aligned(const Vec3& director) {
   OrientationDistribution d;
@@ -433,10 +443,14 @@ void OrientationDistribution::validate() const {
 
 double OrientationDistribution::s2() const {
   switch (kind) {
-    case Kind::isotropic: return 0.0;
-    case Kind::aligned: return 1.0;
-    case Kind::cone: return cone_s2(cone_angle);
-    case Kind::maier_saupe: return maier_saupe_s2(kappa);
+    case Kind::isotropic:
+      return 0.0;
+    case Kind::aligned:
+      return 1.0;
+    case Kind::cone:
+      return cone_s2(cone_angle);
+    case Kind::maier_saupe:
+      return maier_saupe_s2(kappa);
   }
   return 0.0;
 }
@@ -444,8 +458,10 @@ double OrientationDistribution::s2() const {
 Vec3 OrientationDistribution::sample(CounterRng& rng) const {
   const Vec3 n = kind == Kind::isotropic ? Vec3{0.0, 0.0, 1.0} : unit_director(director);
   switch (kind) {
-    case Kind::isotropic: return axis_at(n, 2.0 * rng.uniform() - 1.0, rng);
-    case Kind::aligned: return n;
+    case Kind::isotropic:
+      return axis_at(n, 2.0 * rng.uniform() - 1.0, rng);
+    case Kind::aligned:
+      return n;
     case Kind::cone: {
       const double c = 1.0 - (1.0 - std::cos(cone_angle)) * rng.uniform();
       return axis_at(n, rng.uniform() < 0.5 ? c : -c, rng);
@@ -527,8 +543,10 @@ void LengthDistribution::validate(double diameter) const {
 
 double LengthDistribution::mean_length(double diameter) const {
   switch (kind) {
-    case Kind::fixed: return length;
-    case Kind::uniform: return 0.5 * (min + max);
+    case Kind::fixed:
+      return length;
+    case Kind::uniform:
+      return 0.5 * (min + max);
     case Kind::lognormal: {
       if (sd == 0.0) return mean;
       // E[L | L >= D] = e^{mu + sigma^2/2} P(Z >= z0 - sigma) / P(Z >= z0), z0 = (ln D - mu)/sigma.
@@ -547,17 +565,22 @@ double LengthDistribution::mean_volume(double diameter) const {
 
 double LengthDistribution::max_length() const {
   switch (kind) {
-    case Kind::fixed: return length;
-    case Kind::uniform: return max;
-    case Kind::lognormal: return sd == 0.0 ? mean : std::numeric_limits<double>::infinity();
+    case Kind::fixed:
+      return length;
+    case Kind::uniform:
+      return max;
+    case Kind::lognormal:
+      return sd == 0.0 ? mean : std::numeric_limits<double>::infinity();
   }
   return length;
 }
 
 double LengthDistribution::sample(CounterRng& rng, double diameter) const {
   switch (kind) {
-    case Kind::fixed: return length;
-    case Kind::uniform: return min + (max - min) * rng.uniform();
+    case Kind::fixed:
+      return length;
+    case Kind::uniform:
+      return min + (max - min) * rng.uniform();
     case Kind::lognormal: {
       if (sd == 0.0) return mean;
       const LogNormal p = lognormal_parameters(mean, sd);
@@ -598,6 +621,17 @@ std::size_t fibre_count_for_measure(const Box& box, const FibreRecipe& recipe, d
                             name, measure, box.volume(), n, max_generated_fibres),
                 kWhere, fmt::format("lower {} or use a smaller box", name));
   return static_cast<std::size_t>(n);
+}
+
+double fibre_generation_bytes(double count, bool overlap_free) {
+  // The set (centre, axis, length, diameter) and the draws (length, axis); for the insertion
+  // also the grid's copy (centre, axis, h, r), its links and cell heads (<= 2N + 1000), the
+  // centres, the placing order and the placed flags.
+  constexpr double set = 2 * sizeof(Vec3) + 2 * sizeof(double);
+  constexpr double draws = sizeof(Vec3) + sizeof(double);
+  constexpr double insertion = 2 * sizeof(Vec3) + 2 * sizeof(double) + sizeof(std::int64_t) +
+                               2 * sizeof(std::int64_t) + sizeof(Vec3) + sizeof(std::size_t) + 1;
+  return count * (set + draws + (overlap_free ? insertion : 0.0)) + (overlap_free ? 8000.0 : 0.0);
 }
 
 double spherocylinder_close_packing(double aspect_ratio) {
@@ -663,9 +697,8 @@ FibreSet overlap_free_fibres(const Box& box, const FibreRecipe& recipe, const Fi
   // while the box is empty reaches a higher phi for polydisperse lengths.
   std::vector<std::size_t> order(n);
   std::iota(order.begin(), order.end(), std::size_t{0});
-  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-    return draws.length[a] > draws.length[b];
-  });
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return draws.length[a] > draws.length[b]; });
 
   FibreGrid grid(box, longest, n);
   std::vector<Vec3> centre(n);
@@ -725,6 +758,12 @@ FibreSet overlap_free_fibres(const Box& box, const FibreRecipe& recipe, const Fi
 
   FibreSet out;
   out.box = box;
+  const auto n_placed =
+      static_cast<std::size_t>(std::count(is_placed.begin(), is_placed.end(), true));
+  out.centre.reserve(n_placed);
+  out.axis.reserve(n_placed);
+  out.length.reserve(n_placed);
+  out.diameter.reserve(n_placed);
   for (std::size_t k = 0; k < n; ++k)
     if (is_placed[k]) out.add(centre[k], draws.axis[k], draws.length[k], d);
   return out;

@@ -65,9 +65,9 @@ struct OrientationDistribution {
 struct LengthDistribution {
   enum class Kind { fixed, uniform, lognormal };
   Kind kind = Kind::fixed;
-  double length = 10.0;           ///< fixed: L
-  double min = 0.0, max = 0.0;    ///< uniform: L in [min, max]
-  double mean = 0.0, sd = 0.0;    ///< lognormal: mean and standard deviation of L (untruncated)
+  double length = 10.0;         ///< fixed: L
+  double min = 0.0, max = 0.0;  ///< uniform: L in [min, max]
+  double mean = 0.0, sd = 0.0;  ///< lognormal: mean and standard deviation of L (untruncated)
 
   static LengthDistribution fixed(double length);
   static LengthDistribution uniform(double min, double max);
@@ -115,8 +115,12 @@ struct FibreAmount {
 std::size_t fibre_count_for_measure(const Box& box, const FibreRecipe& recipe, double measure,
                                     const char* name);
 
-/// Above this many fibres a request is refused before anything is allocated (~10 GB of set).
+/// Above this many fibres a request is refused before anything is allocated.
 inline constexpr double max_generated_fibres = 1e8;
+/// The peak memory, in bytes, that generating `count` fibres takes (the returned set included),
+/// for a memory check before the call (simulation/run_bounds require_memory): ~100 bytes a
+/// fibre for soft-core fibres, ~220 for overlap-free ones (the cell grid and the draws).
+double fibre_generation_bytes(double count, bool overlap_free);
 
 /// The densest known packing fraction of spherocylinders of aspect ratio L/D (aligned hexagonal
 /// layers whose caps nest, as fcc stacks spheres): (pi/4 l + pi/6 D) / (sqrt(3)/2 (l + sqrt(2/3)

@@ -24,7 +24,9 @@ using namespace mesopart;
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-double p2(double c) { return 1.5 * c * c - 0.5; }
+double p2(double c) {
+  return 1.5 * c * c - 0.5;
+}
 
 /// The smallest surface gap in the set, by brute force: every pair (and every fibre with its
 /// own images) through all 27 periodic images, only the zero shift along bounded axes. With
@@ -43,14 +45,13 @@ double smallest_gap_oracle(const FibreSet& f) {
           for (const int sz : shifts[2]) {
             if (i == j && sx == 0 && sy == 0 && sz == 0) continue;
             const Vec3 shift{sx * f.box.length(0), sy * f.box.length(1), sz * f.box.length(2)};
-            const double reach = f.half_segment(i) + f.half_segment(j) +
-                                 0.5 * (f.diameter[i] + f.diameter[j]);
+            const double reach =
+                f.half_segment(i) + f.half_segment(j) + 0.5 * (f.diameter[i] + f.diameter[j]);
             if (norm2(f.centre[i] - f.centre[j] - shift) > reach * reach) continue;
-            const SegmentClosest c = closest_points(f.centre[i], f.axis[i], f.half_segment(i),
-                                                    f.centre[j] + shift, f.axis[j],
-                                                    f.half_segment(j));
-            best = std::min(best, std::sqrt(c.distance2) -
-                                      0.5 * (f.diameter[i] + f.diameter[j]));
+            const SegmentClosest c =
+                closest_points(f.centre[i], f.axis[i], f.half_segment(i), f.centre[j] + shift,
+                               f.axis[j], f.half_segment(j));
+            best = std::min(best, std::sqrt(c.distance2) - 0.5 * (f.diameter[i] + f.diameter[j]));
           }
   return best;
 }
@@ -117,7 +118,9 @@ Moments moments(const std::vector<double>& x) {
   return m;
 }
 /// 5 standard errors of the sample mean and of the sample sd (delta method on the variance).
-double mean_tolerance(const Moments& m, std::size_t n) { return 5.0 * m.sd / std::sqrt(1.0 * n); }
+double mean_tolerance(const Moments& m, std::size_t n) {
+  return 5.0 * m.sd / std::sqrt(1.0 * n);
+}
 double sd_tolerance(const Moments& m, std::size_t n) {
   return 5.0 * std::sqrt((m.m4 - std::pow(m.sd, 4)) / n) / (2.0 * m.sd);
 }
@@ -156,8 +159,8 @@ std::function<double(double)> maier_saupe_cdf(double kappa) {
   auto table = std::make_shared<std::vector<double>>(n + 1, 0.0);
   for (int i = 1; i <= n; ++i) {
     const double x0 = (i - 1.0) / n, x1 = 1.0 * i / n;
-    (*table)[i] = (*table)[i - 1] +
-                  0.5 * (std::exp(a * x0 * x0 - top) + std::exp(a * x1 * x1 - top)) / n;
+    (*table)[i] =
+        (*table)[i - 1] + 0.5 * (std::exp(a * x0 * x0 - top) + std::exp(a * x1 * x1 - top)) / n;
   }
   const double total = table->back();
   return [table, total, n](double x) {
@@ -195,8 +198,8 @@ bool same_set(const FibreSet& a, const FibreSet& b) {
 TEST(FibreOrientation, MaierSaupeS2AgreesWithQuadrature) {
   // Both sides of the series / closed-form switch at |3 kappa / 2| = 1, and large |kappa|.
   const double edge = 2.0 / 3.0;
-  for (const double kappa : {-40.0, -5.0, -edge * (1 + 1e-9), -edge * (1 - 1e-9), -0.1, 1e-6,
-                             0.3, edge * (1 - 1e-9), edge * (1 + 1e-9), 3.0, 4.6, 20.0, 100.0})
+  for (const double kappa : {-40.0, -5.0, -edge * (1 + 1e-9), -edge * (1 - 1e-9), -0.1, 1e-6, 0.3,
+                             edge * (1 - 1e-9), edge * (1 + 1e-9), 3.0, 4.6, 20.0, 100.0})
     EXPECT_NEAR(maier_saupe_s2(kappa), maier_saupe_s2_by_quadrature(kappa), 1e-11) << kappa;
   EXPECT_EQ(maier_saupe_s2(0.0), 0.0);
 }
@@ -220,6 +223,8 @@ TEST(FibreOrientation, MaierSaupeKappaSolvesForS2) {
   EXPECT_NEAR((maier_saupe_s2(-1e8) + 0.5) * 2e8, 1.0, 1e-6);
   EXPECT_EQ(maier_saupe_s2(1e300), 1.0);
   EXPECT_EQ(maier_saupe_s2(-1e300), -0.5);
+  EXPECT_EQ(maier_saupe_s2(std::numeric_limits<double>::max()), 1.0);  // 1.5 kappa overflows
+  EXPECT_EQ(maier_saupe_s2(-std::numeric_limits<double>::max()), -0.5);
   for (const double bad : {-0.5, 1.0, 1.2, -0.7, std::nan("")})
     expect_error([&] { maier_saupe_kappa(bad); }, {"s2", "(-0.5, 1)"});
 }
@@ -441,14 +446,24 @@ TEST(FibreCounts, BadRequestsAreRefused) {
   EXPECT_EQ(overlap_free_fibres(walls, recipe(30.0), FibreAmount::of_count(3), 1, 0).size(), 3u);
   // Estimate, then refuse: far too many fibres, a phi above the densest packing.
   expect_error(
-      [&] {
-        soft_core_fibres(Box::cube(1e4), recipe(1.0), FibreAmount::of_measure(1.0), 1, 0);
-      },
+      [&] { soft_core_fibres(Box::cube(1e4), recipe(1.0), FibreAmount::of_measure(1.0), 1, 0); },
       {"more than"});
   expect_error([&] { soft(recipe(10.0), FibreAmount::of_count(200000000)); }, {"more than"});
   expect_error([&] { rsa(recipe(5.0), FibreAmount::of_measure(0.875)); }, {"densest"});
   EXPECT_NEAR(spherocylinder_close_packing(1.0), kPi / std::sqrt(18.0), 1e-15);
   EXPECT_NEAR(spherocylinder_close_packing(1e9), kPi / std::sqrt(12.0), 1e-8);
+}
+
+TEST(FibreCounts, MemoryEstimateCoversTheReturnedSet) {
+  // The estimate counts the returned set plus the working arrays: at least the set's own bytes.
+  const FibreSet f =
+      soft_core_fibres(Box::cube(100.0), recipe(10.0), FibreAmount::of_count(1000), 1, 0);
+  const double set_bytes = f.centre.capacity() * sizeof(Vec3) + f.axis.capacity() * sizeof(Vec3) +
+                           f.length.capacity() * sizeof(double) +
+                           f.diameter.capacity() * sizeof(double);
+  EXPECT_GE(fibre_generation_bytes(1000, false), set_bytes);
+  EXPECT_LE(fibre_generation_bytes(1000, false), 2.0 * set_bytes);
+  EXPECT_GT(fibre_generation_bytes(1000, true), 2.0 * fibre_generation_bytes(1000, false));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -514,8 +529,7 @@ TEST(OverlapFreeFibres, UnreachablePhiStopsWithTheReachedPhi) {
   options.max_attempts_per_fibre = 0;
   expect_error(
       [&] {
-        overlap_free_fibres(Box::cube(15.0), recipe(5.0), FibreAmount::of_count(3), 3, 0,
-                            options);
+        overlap_free_fibres(Box::cube(15.0), recipe(5.0), FibreAmount::of_count(3), 3, 0, options);
       },
       {"max_attempts_per_fibre"});
 }
