@@ -5,7 +5,8 @@ Usage: plot.py WORK OUTDIR
 Reads the reports WORK/aspect_*.log and WORK/order_*_{x,z}.log of `mesopart analyze percolation`
 (their lines "eta_c = X +- Y" and "second virial: ... eta_c(SV) = Z"), writes OUTDIR/results.csv
 and OUTDIR/eta_c.png: eta_c against L/D (isotropic) and against S2 (L/D = 10, wrapping along
-and across the director), each beside the second-virial estimate eta_c(SV) = <v>/<V_ex>.
+and across the director), each beside the second-virial estimate eta_c(SV) = <v>/<V_ex>, and
+the slender-rod rule eta_c(S2) = eta_c(0) / (1 - 5 S2^2 / 8).
 """
 import glob
 import os
@@ -73,6 +74,13 @@ def main():
                        fmt=style, capsize=3, label=name)
     sv = order["z"]
     right.plot([p[0] for p in sv], [p[3] for p in sv], "s--", label="second virial")
+    # The slender-rod estimate of REFERENCES.md: alignment raises eta_c by 1 / (1 - 5 S2^2 / 8).
+    base = [p for p in order["z"] + order["x"] if p[0] < 0.05]
+    if base:
+        eta0 = sum(p[1] for p in base) / len(base)
+        s2s = [i / 50 for i in range(0, 46)]
+        right.plot(s2s, [eta0 / (1 - 5 * s * s / 8) for s in s2s], ":",
+                   label=r"$\eta_c(0)/(1 - 5S_2^2/8)$ (slender rods)")
     right.set_xlabel(r"$S_2$ (Maier-Saupe axes)")
     right.set_ylabel(r"$\eta_c$")
     right.set_title("L/D = 10: order against percolation")
