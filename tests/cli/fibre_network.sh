@@ -13,7 +13,7 @@ fail() { echo "FAIL: $*"; status=1; }
 # Online against offline: the example with frames and rows every 20 steps.
 sed -E -e 's/^every = [0-9]+/every = 20/' "$src/examples/fibres_dpd.toml" > fibres.toml
 "$bin" run fibres.toml --steps 40 --output-dir run -q > run.log 2>&1 || { cat run.log; exit 1; }
-"$bin" analyze fibres run/trajectory.xyz --delta 0.25 --axis x --out offline.csv \
+"$bin" analyze fibres run/trajectory.xyz --delta 0.5 --axis x --out offline.csv \
   --per-fibre per_fibre.csv 2> analyze.log || { cat analyze.log; exit 1; }
 /usr/bin/python3 - run/fibre_network.csv offline.csv per_fibre.csv <<'PY' || status=1
 import csv, sys
@@ -63,10 +63,10 @@ expect_error "the trajectory has no body column" "$bin" analyze fibres free.xyz
 expect_error "--axis 'w' is not x, y or z" "$bin" analyze fibres run/trajectory.xyz --axis w
 
 # Input keys.
-with_key() { sed -e "s/^delta = 0.25 .*/$1/" fibres.toml > bad.toml; }
+with_key() { sed -e "s/^delta = 0.5 .*/$1/" fibres.toml > bad.toml; }
 with_key 'delta = -1.0'
 expect_error "fibre_network.delta" "$bin" run bad.toml --steps 0 --output-dir bad -q
-with_key 'delta = 0.25\nxi = 2.0'
+with_key 'delta = 0.5\nxi = 2.0'
 expect_error "it is the tunnelling length" "$bin" run bad.toml --steps 0 --output-dir bad -q
 with_key 'delta = 20.0'
 expect_error "it would meet its own periodic image" "$bin" run bad.toml --steps 0 --output-dir bad -q

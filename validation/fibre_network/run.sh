@@ -25,6 +25,6 @@ steps=()
 [[ -n "${STEPS:-}" ]] && steps=(--steps "$STEPS")
 "$mesopart" run "$repo/examples/fibres_dpd.toml" --threads "$threads" --output-dir "$work" \
   --quiet "${steps[@]}"
-"$mesopart" analyze fibres "$work/trajectory.xyz" --delta 0.25 --axis x \
+"$mesopart" analyze fibres "$work/trajectory.xyz" --delta 0.5 --axis x \
   --out "$work/fibre_network_offline.csv" --per-fibre "$work/fibres.csv"
 /usr/bin/python3 "$here/plot.py" "$work" "$here"
