@@ -29,17 +29,22 @@ double ResistorModel::conductance(double gap) const {
 
 const char* to_string(ConductanceSolver solver) {
   switch (solver) {
-    case ConductanceSolver::automatic: return "automatic";
-    case ConductanceSolver::cholesky: return "cholesky";
-    case ConductanceSolver::conjugate_gradient: return "conjugate_gradient";
+    case ConductanceSolver::automatic:
+      return "automatic";
+    case ConductanceSolver::cholesky:
+      return "cholesky";
+    case ConductanceSolver::conjugate_gradient:
+      return "conjugate_gradient";
   }
   return "?";
 }
 
 const char* to_string(CgPreconditioner preconditioner) {
   switch (preconditioner) {
-    case CgPreconditioner::incomplete_cholesky: return "incomplete_cholesky";
-    case CgPreconditioner::jacobi: return "jacobi";
+    case CgPreconditioner::incomplete_cholesky:
+      return "incomplete_cholesky";
+    case CgPreconditioner::jacobi:
+      return "jacobi";
   }
   return "?";
 }
@@ -57,8 +62,8 @@ using Vec = Eigen::VectorXd;
 // far end j is the virtual node n (lo electrode) or n + 1 (hi electrode).
 struct Bond {
   std::uint32_t i = 0, j = 0;
-  double g = 0.0;   // conductance
-  int shift = 0;    // periodic image of j along the axis (periodic drive only)
+  double g = 0.0;  // conductance
+  int shift = 0;   // periodic image of j along the axis (periodic drive only)
 };
 
 // The Cholesky factor's size is known after the symbolic analysis (which allocates it, but
@@ -68,7 +73,9 @@ class Ldlt : public Eigen::SimplicialLDLT<SpMat, Eigen::Lower, Eigen::AMDOrderin
   double factor_nonzeros() const { return static_cast<double>(this->m_matrix.nonZeros()); }
 };
 
-std::string gib(double bytes) { return fmt::format("{:.3g} GiB", bytes / (1024.0 * 1024 * 1024)); }
+std::string gib(double bytes) {
+  return fmt::format("{:.3g} GiB", bytes / (1024.0 * 1024 * 1024));
+}
 
 void validate(const FibreSet& fibres, const std::vector<FibreContact>& contacts, int axis,
               const ResistorModel& model, const ConductanceOptions& opt) {
@@ -78,7 +85,8 @@ void validate(const FibreSet& fibres, const std::vector<FibreContact>& contacts,
   if (!(model.r0 > 0.0) || !std::isfinite(model.r0))
     throw Error(fmt::format("contact resistance R0 = {} is not positive", model.r0), kWhere,
                 "R0 is the resistance of a touching contact: give R0 > 0");
-  if (model.law == ResistorModel::Law::tunnelling && (!(model.xi > 0.0) || !std::isfinite(model.xi)))
+  if (model.law == ResistorModel::Law::tunnelling &&
+      (!(model.xi > 0.0) || !std::isfinite(model.xi)))
     throw Error(fmt::format("tunnelling length xi = {} is not positive", model.xi), kWhere,
                 "the tunnelling law R0 exp(gap / xi) needs xi > 0");
   if (fibres.empty())
@@ -92,15 +100,14 @@ void validate(const FibreSet& fibres, const std::vector<FibreContact>& contacts,
                 "of the face");
   if (!(opt.cg_tolerance > 0.0) || !(opt.backbone_threshold >= 0.0) ||
       !std::isfinite(opt.backbone_threshold) || !(opt.max_memory_bytes > 0.0))
-    throw Error("cg_tolerance and max_memory_bytes must be > 0, backbone_threshold >= 0",
-                kWhere);
+    throw Error("cg_tolerance and max_memory_bytes must be > 0, backbone_threshold >= 0", kWhere);
   const std::size_t n = fibres.size();
   for (std::size_t c = 0; c < contacts.size(); ++c) {
     const FibreContact& k = contacts[c];
     if (k.i >= n || k.j >= n)
-      throw Error(fmt::format("contact {} joins fibres {} and {}, but there are {} fibres", c,
-                              k.i, k.j, n),
-                  kWhere, "the contacts must be those of this fibre set");
+      throw Error(
+          fmt::format("contact {} joins fibres {} and {}, but there are {} fibres", c, k.i, k.j, n),
+          kWhere, "the contacts must be those of this fibre set");
     if (!std::isfinite(k.gap))
       throw Error(fmt::format("contact {} has a gap that is not finite", c), kWhere);
     for (int d = 0; d < 3; ++d)
@@ -160,8 +167,8 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
   if (!periodic)
     for (std::size_t f = 0; f < n; ++f) {
       const double u = norm(fibres.axis[f]);
-      const double reach = fibres.half_segment(f) * std::abs(fibres.axis[f][axis]) / u +
-                           0.5 * fibres.diameter[f];
+      const double reach =
+          fibres.half_segment(f) * std::abs(fibres.axis[f][axis]) / u + 0.5 * fibres.diameter[f];
       const double gap[2] = {x[f] - reach - lo, hi - (x[f] + reach)};
       for (int side = 0; side < 2; ++side) {
         if (!(gap[side] <= opt.electrode_delta)) continue;
@@ -211,9 +218,18 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
         const std::uint32_t f = queue[q];
         for (std::uint32_t e = start[f]; e < start[f + 1]; ++e) {
           const Bond& b = bonds[adj[e]];
-          if (b.j == lo_node) { touches_lo = true; continue; }
-          if (b.j == hi_node) { touches_hi = true; continue; }
-          if (b.i == b.j) { wraps = true; continue; }  // live self-bond: shift != 0
+          if (b.j == lo_node) {
+            touches_lo = true;
+            continue;
+          }
+          if (b.j == hi_node) {
+            touches_hi = true;
+            continue;
+          }
+          if (b.i == b.j) {
+            wraps = true;
+            continue;
+          }  // live self-bond: shift != 0
           const std::uint32_t other = b.i == f ? b.j : b.i;
           const std::int64_t expect = b.i == f ? offset[f] + b.shift : offset[f] - b.shift;
           if (cluster[other] == kNone) {
@@ -295,8 +311,8 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
   // incomplete Cholesky, a factor about the size of a permuted matrix copy (times two, for
   // its fill). The Cholesky factor is added once its symbolic analysis has sized it.
   const double nnz = static_cast<double>(m + off_diagonal);
-  const double held = static_cast<double>(n_bonds) * (sizeof(Bond) + 9.0) +
-                      static_cast<double>(n) * 40.0;
+  const double held =
+      static_cast<double>(n_bonds) * (sizeof(Bond) + 9.0) + static_cast<double>(n) * 40.0;
   const double matrix = 16.0 * nnz + 2.0 * (12.0 * nnz + 4.0 * static_cast<double>(m));
   const double vectors = 10.0 * 8.0 * static_cast<double>(m);
   ConductanceSolver solver = opt.solver;
@@ -337,8 +353,14 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
       if (k.i == k.j) continue;  // a loop onto itself: no term in phi, and its s V terms cancel
       const std::int32_t uj = index[k.j];
       const double drive = k.g * k.shift * kDrive;
-      if (ui != kNone) { diag[static_cast<std::size_t>(ui)] += k.g; rhs[ui] -= drive; }
-      if (uj != kNone) { diag[static_cast<std::size_t>(uj)] += k.g; rhs[uj] += drive; }
+      if (ui != kNone) {
+        diag[static_cast<std::size_t>(ui)] += k.g;
+        rhs[ui] -= drive;
+      }
+      if (uj != kNone) {
+        diag[static_cast<std::size_t>(uj)] += k.g;
+        rhs[uj] += drive;
+      }
       if (ui != kNone && uj != kNone)
         triplets.emplace_back(std::max(ui, uj), std::min(ui, uj), -k.g);
     }
@@ -356,9 +378,9 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
     if (with_factor > opt.max_memory_bytes) {
       if (opt.solver == ConductanceSolver::cholesky) {
         estimate = with_factor;
-        refuse(fmt::format("the Cholesky factor would have {:.4g} non-zeros",
-                           ldlt.factor_nonzeros()),
-               "use solver = conjugate_gradient, or raise max_memory_bytes");
+        refuse(
+            fmt::format("the Cholesky factor would have {:.4g} non-zeros", ldlt.factor_nonzeros()),
+            "use solver = conjugate_gradient, or raise max_memory_bytes");
       }
       solver = ConductanceSolver::conjugate_gradient;  // automatic: fall back
       estimate += preconditioner;
@@ -389,12 +411,12 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
         throw Error(fmt::format("conjugate gradients did not converge: relative residual {:.3g} "
                                 "after {} iterations (tolerance {:.3g})",
                                 cg.error(), cg.iterations(), opt.cg_tolerance),
-                    kWhere,
-                    "raise cg_max_iterations or cg_tolerance, or use solver = cholesky");
+                    kWhere, "raise cg_max_iterations or cg_tolerance, or use solver = cholesky");
     };
     if (opt.preconditioner == CgPreconditioner::incomplete_cholesky) {
-      Eigen::ConjugateGradient<SpMat, Eigen::Lower,
-                               Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>
+      Eigen::ConjugateGradient<
+          SpMat, Eigen::Lower,
+          Eigen::IncompleteCholesky<double, Eigen::Lower, Eigen::AMDOrdering<int>>>
           cg;
       run(cg);
     } else {
@@ -421,10 +443,14 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
   for (auto it = prune_order.rbegin(); it != prune_order.rend(); ++it) {
     const auto [f, bond] = *it;
     const Bond& b = bonds[bond];
-    if (b.j == lo_node) res.potential[f] = kDrive;
-    else if (b.j == hi_node) res.potential[f] = 0.0;
-    else if (b.j == f) res.potential[f] = res.potential[b.i] + b.shift * kDrive;
-    else res.potential[f] = res.potential[b.j] - b.shift * kDrive;
+    if (b.j == lo_node)
+      res.potential[f] = kDrive;
+    else if (b.j == hi_node)
+      res.potential[f] = 0.0;
+    else if (b.j == f)
+      res.potential[f] = res.potential[b.i] + b.shift * kDrive;
+    else
+      res.potential[f] = res.potential[b.j] - b.shift * kDrive;
   }
 
   // Currents of the bonds still live (all others carry none), and what they add up to.
@@ -437,9 +463,12 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
     const Bond& k = bonds[b];
     double current = 0.0;
     if (on[b]) {
-      if (k.j == lo_node) current = k.g * (kDrive - res.potential[k.i]);
-      else if (k.j == hi_node) current = k.g * res.potential[k.i];
-      else current = k.g * (res.potential[k.i] - res.potential[k.j] + k.shift * kDrive);
+      if (k.j == lo_node)
+        current = k.g * (kDrive - res.potential[k.i]);
+      else if (k.j == hi_node)
+        current = k.g * res.potential[k.i];
+      else
+        current = k.g * (res.potential[k.i] - res.potential[k.j] + k.shift * kDrive);
       res.dissipation += current * current / k.g;
     }
     res.throughput[k.i] += 0.5 * std::abs(current);
@@ -469,7 +498,8 @@ ConductanceResult fibre_conductance(const FibreSet& fibres,
   const double total = std::abs(res.current);
   res.backbone.assign(n, 0);
   for (std::size_t f = 0; f < n; ++f) {
-    if (total > 0.0) res.kirchhoff_residual = std::max(res.kirchhoff_residual, std::abs(net[f]) / total);
+    if (total > 0.0)
+      res.kirchhoff_residual = std::max(res.kirchhoff_residual, std::abs(net[f]) / total);
     if (total > 0.0 && res.throughput[f] > opt.backbone_threshold * total) {
       res.backbone[f] = 1;
       ++res.backbone_size;

@@ -43,6 +43,8 @@ enum class ConductanceSolver {
   conjugate_gradient,  ///< Eigen ConjugateGradient with `preconditioner`
 };
 
+// Jacobi is the default: on the benchmark networks Eigen's incomplete Cholesky saves no
+// iterations and costs 2-6 times as much (docs/fibres.md "Conductance: speed").
 enum class CgPreconditioner {
   incomplete_cholesky,  ///< Eigen IncompleteCholesky (AMD ordering)
   jacobi,               ///< the diagonal
@@ -55,10 +57,10 @@ struct ConductanceOptions {
   /// most delta below the hi face). Use the connectivity distance of the contacts.
   double electrode_delta = 0.0;
   ConductanceSolver solver = ConductanceSolver::automatic;
-  CgPreconditioner preconditioner = CgPreconditioner::incomplete_cholesky;
+  CgPreconditioner preconditioner = CgPreconditioner::jacobi;
   /// automatic switches from Cholesky to conjugate gradients above this many unknowns
-  /// (docs/fibres.md "Conductance: speed" shows where the two cross).
-  std::size_t direct_max_unknowns = 200000;
+  /// (docs/fibres.md "Conductance: speed": the two cross near 10^4 on 3-D networks).
+  std::size_t direct_max_unknowns = 20000;
   /// Conjugate gradients stop when |b - A phi| / |b| < cg_tolerance.
   double cg_tolerance = 1e-12;
   /// 0: 10 times the number of unknowns. Not converging is an Error.
@@ -72,8 +74,8 @@ struct ConductanceOptions {
 /// The current through one electrode contact (drive = electrodes).
 struct ElectrodeContact {
   std::uint32_t fibre = 0;
-  int side = 0;        ///< 0: the lo face (potential 1), 1: the hi face (potential 0)
-  double gap = 0.0;    ///< fibre surface to face; negative when the fibre protrudes
+  int side = 0;          ///< 0: the lo face (potential 1), 1: the hi face (potential 0)
+  double gap = 0.0;      ///< fibre surface to face; negative when the fibre protrudes
   double current = 0.0;  ///< towards the hi side: lo electrode -> fibre, or fibre -> hi electrode
 };
 
@@ -85,7 +87,7 @@ struct ConductanceResult {
   /// bond's extent along the axis between folded fibre centres, images and electrode faces).
   /// It equals `current` only where Kirchhoff's law holds at every fibre.
   double current_volume_average = 0.0;
-  double dissipation = 0.0;     ///< sum_b I_b^2 R_b (= G V^2 for a correct solution)
+  double dissipation = 0.0;  ///< sum_b I_b^2 R_b (= G V^2 for a correct solution)
 
   /// Per fibre: its potential (NaN where the fibre is in no current-carrying cluster; in the
   /// periodic drive the periodic part phi, with one fibre per wrapping cluster grounded at 0).
@@ -103,11 +105,11 @@ struct ConductanceResult {
   std::size_t conducting_fibres = 0;  ///< fibres of the current-carrying clusters
   std::size_t pruned_fibres = 0;      ///< of those, on dead-end trees (no current, not solved)
   std::size_t unknowns = 0;           ///< size of the reduced system
-  ConductanceSolver solver = ConductanceSolver::automatic;  ///< the one used (not automatic)
-  CgPreconditioner preconditioner = CgPreconditioner::incomplete_cholesky;  ///< CG only
-  std::size_t iterations = 0;         ///< CG iterations (0 for Cholesky)
-  double relative_residual = 0.0;     ///< |b - A phi| / |b| of the reduced system, recomputed
-  double memory_estimate_bytes = 0.0; ///< what the solve was estimated to need
+  ConductanceSolver solver = ConductanceSolver::automatic;     ///< the one used (not automatic)
+  CgPreconditioner preconditioner = CgPreconditioner::jacobi;  ///< CG only
+  std::size_t iterations = 0;                                  ///< CG iterations (0 for Cholesky)
+  double relative_residual = 0.0;      ///< |b - A phi| / |b| of the reduced system, recomputed
+  double memory_estimate_bytes = 0.0;  ///< what the solve was estimated to need
   /// max over fibres of |net current out of the fibre| / |I| (0 when I = 0).
   double kirchhoff_residual = 0.0;
 };
