@@ -4,7 +4,8 @@
 //
 // Two spherocylinders connect when gap = |closest points of their axis segments| - (D_i + D_j)/2
 // <= delta (gap < 0 is an overlap: soft-core fibres interpenetrate). The search is a cell list
-// with cells of edge >= L_max + delta, so it is O(N) for any density that fits in memory.
+// (cells of edge >= (L_max + delta) / 2, a 5 x 5 x 5 stencil culled per fibre by distance), so
+// it is O(N) at any density.
 //
 // Periodic images. Centres are first folded into the box on periodic axes (fold_fibre_centres);
 // a contact's shift refers to those FOLDED centres: the copy of fibre j at
