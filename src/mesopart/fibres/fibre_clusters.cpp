@@ -8,6 +8,7 @@
 
 #include "mesopart/core/error.hpp"
 #include "mesopart/fibres/fibre_contacts.hpp"
+#include "mesopart/fibres/offset_union_find.hpp"
 
 namespace mesopart {
 
@@ -16,72 +17,7 @@ namespace {
 constexpr const char* kWhere = "find_fibre_clusters";
 constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
 
-Image operator+(const Image& a, const Image& b) { return {a[0] + b[0], a[1] + b[1], a[2] + b[2]}; }
 Image operator-(const Image& a, const Image& b) { return {a[0] - b[0], a[1] - b[1], a[2] - b[2]}; }
-
-// Union-find over fibres. offset[x] is x's image relative to parent[x] (a root's is unused and
-// stays 0), so a fibre's image relative to its root is the sum along its path.
-class OffsetUnionFind {
- public:
-  explicit OffsetUnionFind(std::size_t n) : parent_(n), size_(n, 1), offset_(n, Image{0, 0, 0}),
-                                            wraps_(n, {false, false, false}) {
-    for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
-  }
-
-  /// The root of x; `image` gets x's image relative to it. Compresses the path (every node on
-  /// it then points at the root with its offset relative to the root).
-  std::uint32_t find(std::uint32_t x, Image& image) {
-    std::uint32_t root = x;
-    Image sum{0, 0, 0};
-    while (parent_[root] != root) {
-      sum = sum + offset_[root];
-      root = parent_[root];
-    }
-    Image rest = sum;
-    for (std::uint32_t y = x; y != root;) {
-      const std::uint32_t next = parent_[y];
-      const Image own = offset_[y];
-      parent_[y] = root;
-      offset_[y] = rest;
-      rest = rest - own;
-      y = next;
-    }
-    image = sum;
-    return root;
-  }
-
-  /// Bond: the copy of j at image (image of i) + shift touches i.
-  void bond(std::uint32_t i, std::uint32_t j, const Image& shift) {
-    Image oi, oj;
-    const std::uint32_t ri = find(i, oi), rj = find(j, oj);
-    // In ri's frame j should sit at oi + shift; it sits at oj relative to rj.
-    const Image mismatch = oi + shift - oj;
-    if (ri == rj) {
-      // A loop; its winding is the mismatch.
-      for (std::size_t k = 0; k < 3; ++k) wraps_[ri][k] = wraps_[ri][k] || mismatch[k] != 0;
-      return;
-    }
-    // Union by size; the attached root's offset puts j where the bond says.
-    std::uint32_t big = ri, small = rj;
-    Image small_offset = mismatch;  // rj relative to ri
-    if (size_[ri] < size_[rj]) {
-      big = rj;
-      small = ri;
-      small_offset = Image{0, 0, 0} - mismatch;
-    }
-    parent_[small] = big;
-    offset_[small] = small_offset;
-    size_[big] += size_[small];
-    for (std::size_t k = 0; k < 3; ++k) wraps_[big][k] = wraps_[big][k] || wraps_[small][k];
-  }
-
-  const std::array<bool, 3>& wraps(std::uint32_t root) const { return wraps_[root]; }
-
- private:
-  std::vector<std::uint32_t> parent_, size_;
-  std::vector<Image> offset_;
-  std::vector<std::array<bool, 3>> wraps_;
-};
 
 }  // namespace
 

@@ -5,81 +5,10 @@
 #include <cstdint>
 #include <vector>
 
+#include "mesopart/fibres/offset_union_find.hpp"
 #include "mesopart/fibres/segment_distance.hpp"
 
 namespace mesopart {
-
-namespace {
-
-using Offset = std::array<std::int32_t, 3>;
-
-Offset plus(Offset a, const Offset& b) {
-  for (int k = 0; k < 3; ++k) a[k] += b[k];
-  return a;
-}
-Offset minus(Offset a, const Offset& b) {
-  for (int k = 0; k < 3; ++k) a[k] -= b[k];
-  return a;
-}
-
-/// Union-find over fibres in which every fibre also knows where its copy sits relative to its
-/// parent's, in box images: following the parents to the root sums them to the fibre's offset in
-/// the root's frame. A bond that closes a loop with a non-zero net offset is a cluster wrapping.
-class WindingUnionFind {
- public:
-  void add() {
-    parent_.push_back(static_cast<std::uint32_t>(parent_.size()));
-    offset_.push_back({0, 0, 0});
-    size_.push_back(1);
-  }
-  /// The root of x, with `to_root` the offset of x's copy in the root's frame (path compressed).
-  std::uint32_t find(std::uint32_t x, Offset& to_root) {
-    // First pass: the root and the total offset; second: point every node at the root.
-    Offset total{0, 0, 0};
-    std::uint32_t r = x;
-    while (parent_[r] != r) {
-      total = plus(total, offset_[r]);
-      r = parent_[r];
-    }
-    to_root = total;
-    Offset remaining = total;
-    while (parent_[x] != r) {
-      const std::uint32_t next = parent_[x];
-      const Offset own = offset_[x];
-      parent_[x] = r;
-      offset_[x] = remaining;
-      remaining = minus(remaining, own);
-      x = next;
-    }
-    return r;
-  }
-  /// Joins i and the image `shift` of j. Returns the net winding when they were already one
-  /// cluster ({0,0,0} otherwise or when the loop does not wrap).
-  Offset join(std::uint32_t i, std::uint32_t j, const Offset& shift) {
-    Offset oi, oj;
-    const std::uint32_t ri = find(i, oi), rj = find(j, oj);
-    // j's copy next to i, in ri's frame: j + shift + oi; its copy in rj's frame: j + oj.
-    const Offset link = minus(plus(shift, oi), oj);
-    if (ri == rj) return link;
-    if (size_[ri] >= size_[rj]) {
-      parent_[rj] = ri;
-      offset_[rj] = link;
-      size_[ri] += size_[rj];
-    } else {
-      parent_[ri] = rj;
-      offset_[ri] = {-link[0], -link[1], -link[2]};
-      size_[rj] += size_[ri];
-    }
-    return {0, 0, 0};
-  }
-
- private:
-  std::vector<std::uint32_t> parent_;
-  std::vector<Offset> offset_;
-  std::vector<std::uint32_t> size_;
-};
-
-}  // namespace
 
 FirstWrapping first_wrapping(const FibreSet& fibres, double delta, bool stop_when_all_wrap) {
   check_fibres(fibres, delta, "first_wrapping");
@@ -101,7 +30,7 @@ FirstWrapping first_wrapping(const FibreSet& fibres, double delta, bool stop_whe
   const std::size_t n_cells = static_cast<std::size_t>(cells[0]) * cells[1] * cells[2];
   std::vector<std::vector<std::uint32_t>> members(n_cells);
   std::vector<Vec3> folded(n);
-  WindingUnionFind clusters;
+  OffsetUnionFind clusters;
   int periodic_axes = 0;
   for (int k = 0; k < 3; ++k) periodic_axes += box.periodic(k) ? 1 : 0;
   int wrapped_axes = 0;
@@ -119,7 +48,7 @@ FirstWrapping first_wrapping(const FibreSet& fibres, double delta, bool stop_whe
         for (int oz = -1; oz <= 1; ++oz) {
           const std::array<int, 3> o{ox, oy, oz};
           std::array<int, 3> cc{};
-          Offset shift{0, 0, 0};
+          Image shift{0, 0, 0};
           bool inside = true;
           for (int k = 0; k < 3; ++k) {
             const int u = c[k] + o[k];
@@ -148,7 +77,7 @@ FirstWrapping first_wrapping(const FibreSet& fibres, double delta, bool stop_whe
             if (s.distance2 > contact * contact) continue;
             ++result.contacts;
             // The bond joins a and the image `shift` of b.
-            const Offset winding = clusters.join(static_cast<std::uint32_t>(a), b, shift);
+            const Image winding = clusters.bond(static_cast<std::uint32_t>(a), b, shift);
             for (int k = 0; k < 3; ++k)
               if (winding[k] != 0 && result.axis[k] == FirstWrapping::never) {
                 result.axis[k] = a + 1;
