@@ -73,4 +73,25 @@ expect_error "it would meet its own periodic image" "$bin" run bad.toml --steps 
 sed -e 's/^shape = "rod"/shape = "cube"\nspheres_per_edge = 2/' -e '/^spheres = 10/d' -e '/^diameter = 0.5/d' \
   fibres.toml > cubes.toml
 expect_error "is not a rod" "$bin" run cubes.toml --steps 0 --output-dir bad -q
+# placement = "random": overlap-free rods (no contact at delta = 0), isotropic or of a chosen S2.
+sed -e 's/^orientation = "aligned" .*/orientation = "random"\nplacement = "random"/' -e '/^axis = \[0, 0, 1\]/d' \
+  -e 's/^delta = 0.5 .*/delta = 0.0/' fibres.toml > random.toml
+"$bin" run random.toml --steps 0 --output-dir random -q > random.log 2>&1 || { cat random.log; fail "placement = random"; }
+sed -e 's/^orientation = "aligned" .*/orientation = "maier_saupe"\ns2 = 0.6\nplacement = "random"/' \
+  fibres.toml > ordered.toml
+"$bin" run ordered.toml --steps 0 --output-dir ordered -q > ordered.log 2>&1 || { cat ordered.log; fail "maier_saupe"; }
+/usr/bin/python3 - random/fibre_network.csv ordered/fibre_network.csv <<'PY' || status=1
+import csv, sys
+r = next(csv.DictReader(open(sys.argv[1])))
+assert r["fibres"] == "1125" and r["contacts"] == "0", r   # overlap-free: no gap <= 0
+assert float(r["s2"]) < 0.1, r["s2"]                        # isotropic: S2 ~ 1/sqrt(N)
+o = next(csv.DictReader(open(sys.argv[2])))
+assert abs(float(o["s2"]) - 0.6) < 0.05, o["s2"]            # Maier-Saupe of S2 = 0.6
+print("ok: placement = random, isotropic and Maier-Saupe S2 = 0.6")
+PY
+sed -e "s/^packing_fraction = 0.05/packing_fraction = 0.4/" random.toml > jammed.toml
+expect_error "random sequential insertion" "$bin" run jammed.toml --steps 0 --output-dir bad -q
+sed -e 's/^shape = "rod"/shape = "cube"\nspheres_per_edge = 2/' -e '/^spheres = 10/d' -e '/^diameter = 0.5/d' \
+  random.toml > random_cubes.toml
+expect_error "places rods" "$bin" run random_cubes.toml --steps 0 --output-dir bad -q
 exit $status
