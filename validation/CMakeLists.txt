@@ -6,3 +6,4 @@ target_include_directories(chung_ooi_sweep PRIVATE ${PROJECT_SOURCE_DIR}/tests/v
 target_link_libraries(chung_ooi_sweep PRIVATE mesopart)
 set_target_properties(chung_ooi_sweep PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 mesopart_warnings(chung_ooi_sweep)
+mesopart_sanitizers(chung_ooi_sweep)
