@@ -751,8 +751,8 @@ FibreSet overlap_free_fibres(const Box& box, const FibreRecipe& recipe, const Fi
                       "and Stillinger 2006), rods lower the longer they are (values measured here "
                       "in docs/fibres.md); densest packing for L/D = {:.3g} is {:.3f}. Lower phi, "
                       "use a larger box (a box a few L wide jams earlier), start from the "
-                      "nematic lattice (aligned rods pack far denser), or raise "
-                      "max_attempts_per_fibre",
+                      "nematic lattice (aligned rods pack far denser), or allow more "
+                      "attempts per fibre (max_attempts; it buys little near the jam)",
                       longest / d, densest));
   }
 

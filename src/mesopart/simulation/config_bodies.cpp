@@ -150,8 +150,13 @@ void add_rods_at_random(const TomlTable& t, const BodyTable& b, int type,
   const bool region = t.has("region_lo") || t.has("region_hi");
   const Box where = region ? Box(options.region_lo, options.region_hi, {false, false, false})
                            : system.box;
+  OverlapFreeOptions insertion;
+  insertion.max_attempts_per_fibre =
+      t.optional<std::uint64_t>("max_attempts", insertion.max_attempts_per_fibre,
+                                Range::closed(1, 1e9));
   const FibreSet rods = located(t.where("placement"), [&] {
-    return overlap_free_fibres(where, recipe, FibreAmount::of_count(b.count), system.seed, 0);
+    return overlap_free_fibres(where, recipe, FibreAmount::of_count(b.count), system.seed, 0,
+                               insertion);
   });
   for (std::size_t k = 0; k < rods.size(); ++k)
     add_body(system, b.shape, type, b.species, rods.centre[k], rotation_from_z(rods.axis[k]), {}, {},
@@ -245,6 +250,7 @@ BodyParts add_bodies(const TomlTable& root, const std::optional<Box>& box,
                               : std::vector<std::string>{"aligned", "random"});
     if (orientation == "random")
       t.forbid("axis", "it is the common axis (aligned) or the director (maier_saupe)");
+    if (placement != "random") t.forbid("max_attempts", "it is used only with placement = \"random\"");
     if (orientation != "maier_saupe")
       t.forbid("s2", "it is used only with orientation = \"maier_saupe\"");
     const Vec3 axis = t.optional<Vec3>("axis", {0, 0, 1});
