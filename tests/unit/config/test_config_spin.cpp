@@ -160,6 +160,17 @@ TEST(ConfigSpin, TrajectoryNamesSpeciesAndWritesTheirElements) {
   EXPECT_NE(text.find("omega:R:3:species_name:S:1"), std::string::npos);
 }
 
+/// kSpinning with its particles read from `file` instead of a lattice.
+std::string with_file_start(const std::string& file) {
+  return replace_first(kSpinning, R"(source = "lattice"
+lattice = "sc"
+species = ["grain", "ball"]
+composition = [1.0, 1.0]
+count = 8
+number_density = 0.01)",
+                       "source = \"file\"\nfile = \"" + file + "\"");
+}
+
 TEST(ConfigSpin, FileColumnThatWouldBeLostIsRefusedUnlessIgnored) {
   const std::string dir = scratch_dir();
   const std::string file = (fs::path(dir) / "charged.xyz").string();
@@ -170,13 +181,7 @@ TEST(ConfigSpin, FileColumnThatWouldBeLostIsRefusedUnlessIgnored) {
            "grain 1 1 1 0.5 0 0 0\n"
            "grain 5 5 5 -0.5 0 0 0\n";
   }
-  std::string text = replace_first(kSpinning, R"(source = "lattice"
-lattice = "sc"
-species = ["grain", "ball"]
-composition = [1.0, 1.0]
-count = 8
-number_density = 0.01)",
-                                   "source = \"file\"\nfile = \"" + file + "\"");
+  std::string text = with_file_start(file);
   BuildOptions options;
   options.output_directory = dir;
   const Error e = caught([&] { build_input(text, options); });
@@ -210,13 +215,7 @@ TEST(ConfigSpin, FileBodyColumnIsRefusedUnlessIgnored) {
            "grain 1 1 1 0\n"
            "grain 5 5 5 0\n";
   }
-  std::string text = replace_first(kSpinning, R"(source = "lattice"
-lattice = "sc"
-species = ["grain", "ball"]
-composition = [1.0, 1.0]
-count = 8
-number_density = 0.01)",
-                                   "source = \"file\"\nfile = \"" + file + "\"");
+  std::string text = with_file_start(file);
   BuildOptions options;
   options.output_directory = dir;
   const Error e = caught([&] { build_input(text, options); });
