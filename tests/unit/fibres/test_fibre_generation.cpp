@@ -163,7 +163,7 @@ std::function<double(double)> maier_saupe_cdf(double kappa) {
         (*table)[i - 1] + 0.5 * (std::exp(a * x0 * x0 - top) + std::exp(a * x1 * x1 - top)) / n;
   }
   const double total = table->back();
-  return [table, total, n](double x) {
+  return [=](double x) {  // n is a constant: clang refuses to list it, gcc needs it in reach
     const double s = std::clamp(x, 0.0, 1.0) * n;
     const int i = std::min(n - 1, static_cast<int>(s));
     return ((*table)[i] + (s - i) * ((*table)[i + 1] - (*table)[i])) / total;
@@ -348,7 +348,7 @@ TEST(FibreOrientation, AlignedAndBadInput) {
 
 TEST(FibreLengths, DistributionsHaveTheAskedMeanAndSd) {
   const std::size_t n = 100000;
-  auto draw = [n](const LengthDistribution& l, double d) {
+  auto draw = [=](const LengthDistribution& l, double d) {
     std::vector<double> out;
     for (std::size_t k = 0; k < n; ++k) {
       CounterRng rng(3, StreamId::fibre_generation, 0, k, 0);
