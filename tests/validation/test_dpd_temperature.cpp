@@ -91,7 +91,7 @@ TEST(DpdTemperature, GrootWarrenLambda065AtDt004) {
 TEST(DpdTemperature, VelocityVerletErrorShrinksWithDt) {
   const MeanTemperature t04 = mean_temperature(groot_warren(0.5, 0.04, 50.0), "VV dt 0.04");
   const MeanTemperature t02 = mean_temperature(groot_warren(0.5, 0.02, 50.0), "VV dt 0.02");
-  const MeanTemperature t01 = mean_temperature(groot_warren(0.5, 0.01, 15.0), "VV dt 0.01");
+  const MeanTemperature t01 = mean_temperature(groot_warren(0.5, 0.01, 30.0), "VV dt 0.01");
   const auto combined = [](const MeanTemperature& x, const MeanTemperature& y) {
     return std::hypot(x.error, y.error);
   };
@@ -103,10 +103,10 @@ TEST(DpdTemperature, VelocityVerletErrorShrinksWithDt) {
   EXPECT_LT(std::abs(t01.mean - 1.0), std::abs(t02.mean - 1.0) + 2.0 * combined(t02, t01));
   EXPECT_GT(t04.mean - 1.0, 0.015);  // the artefact is really there at dt = 0.04
   EXPECT_NEAR(t04.mean, 1.028, std::max(0.005, 3.0 * t04.error));  // LAMMPS cross-check
-  // 4 standard errors, not 3: the 15-time-unit run at dt = 0.01 has SE ~0.3%, and a compiler
-  // that orders the sums differently runs another trajectory (clang's sanitizer build gave
-  // 1.0118 +- 0.0034, 3.5 SE from 1, where the expected VV error at this dt is ~0.2%).
-  EXPECT_NEAR(t01.mean, 1.0, std::max(0.01, 4.0 * t01.error));
+  // 30 time units at dt = 0.01: with 15 the SE was ~0.3% and another compiler's trajectory
+  // (clang: 1.0118 +- 0.0034) fell outside the 1% band, although the VV error expected at this dt
+  // is ~0.2%.
+  EXPECT_NEAR(t01.mean, 1.0, std::max(0.01, 3.0 * t01.error));
 }
 
 // ~6 s. Shardlow's S1 splitting at dt = 0.05 (see the header comment for why a = 25 is
