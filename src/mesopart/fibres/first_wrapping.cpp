@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "mesopart/fibres/offset_union_find.hpp"
-#include "mesopart/fibres/segment_distance.hpp"
+#include "mesopart/fibres/fibre_contacts.hpp"
 
 namespace mesopart {
 
@@ -42,7 +42,7 @@ FirstWrapping first_wrapping(const FibreSet& fibres, double delta, bool stop_whe
     folded[a] = x;
     clusters.add();
     const std::array<int, 3> c{cell_of(x.x, 0), cell_of(x.y, 1), cell_of(x.z, 2)};
-    const double ha = fibres.half_segment(a), ra = 0.5 * fibres.diameter[a];
+    const double ha = fibres.half_segment(a);
     for (int ox = -1; ox <= 1; ++ox)
       for (int oy = -1; oy <= 1; ++oy)
         for (int oz = -1; oz <= 1; ++oz) {
@@ -69,12 +69,11 @@ FirstWrapping first_wrapping(const FibreSet& fibres, double delta, bool stop_whe
           for (const std::uint32_t b : members[cell]) {
             const Vec3 xb = folded[b] + Vec3{shift[0] * box.length(0), shift[1] * box.length(1),
                                              shift[2] * box.length(2)};
-            const double contact = ra + 0.5 * fibres.diameter[b] + delta;
             const double centres = 0.5 * (fibres.length[a] + fibres.length[b]) + delta;
             if (norm2(xb - x) > centres * centres) continue;
-            const SegmentClosest s = closest_points(x, fibres.axis[a], ha, xb, fibres.axis[b],
-                                                    fibres.half_segment(b));
-            if (s.distance2 > contact * contact) continue;
+            if (spherocylinder_gap(x, fibres.axis[a], ha, fibres.diameter[a], xb, fibres.axis[b],
+                                   fibres.half_segment(b), fibres.diameter[b]) > delta)
+              continue;
             ++result.contacts;
             // The bond joins a and the image `shift` of b.
             const Image winding = clusters.bond(static_cast<std::uint32_t>(a), b, shift);
