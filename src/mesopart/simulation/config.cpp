@@ -36,6 +36,7 @@
 #include "mesopart/simulation/config_granular.hpp"
 #include "mesopart/simulation/observers/analysis_observers.hpp"
 #include "mesopart/simulation/observers/dpd_temperature_check.hpp"
+#include "mesopart/simulation/observers/vtk_writer.hpp"
 #include "mesopart/simulation/observers/writers.hpp"
 #include "mesopart/simulation/run_bounds.hpp"
 
@@ -991,6 +992,25 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
       }
     }
     traj.finish();
+  }
+
+  const TomlTable vtk = t.table("vtk");
+  if (vtk.present()) {
+    const auto every = vtk.optional<std::uint64_t>("every", 1000);
+    const std::string file = vtk.optional<std::string>("file", "trajectory.pvd");
+    const bool contacts = vtk.optional<bool>("contacts", false);
+    if (contacts && !granular.any())
+      vtk.fail("contacts", "contacts = true needs a [granular] contact law");
+    if (every > 0) {
+      try {
+        sim.add_observer(std::make_unique<VtkWriter>(
+            output_path(out.directory, file), every, append, rotating,
+            contacts ? granular.pair : nullptr, contacts ? granular.walls : nullptr));
+      } catch (const Error& e) {
+        vtk.fail("file", e.message(), e.hint());
+      }
+    }
+    vtk.finish();
   }
 
   const TomlTable ckpt = t.table("checkpoint");
