@@ -1,0 +1,55 @@
+#!/usr/bin/env bash
+# The paper's Fig. 8: particles suspended in a DPD solvent, from left to right a binary sphere
+# mixture, fibres, and cuboids. Runs three examples --- binary_spheres_dpd.toml (8 spheres of
+# radius 1 and 64 of radius 0.5), rods_dpd.toml (64 rods of 8 fused beads, nematic start) and
+# cube_sphere_mixture_dpd.toml (32 cubes of 27 fused beads with 32 spheres; the repository has
+# no suspension of cubes alone) --- each in ~5000 solvent beads, and draws the last trajectory
+# frame of each with scripts/render.py (the solvent hidden, colours by species), side by side.
+# Writes OUT/fig8.png, the three pictures OUT/fig8a.png, fig8b.png, fig8c.png, and OUT/fig8.csv
+# (validation/paper/frame_summary.py per panel: step, bodies, species, box, the colloids'
+# volume fraction, S2 of the rods).
+#
+# Usage: validation/paper/fig8.sh --quick|--full OUT
+#   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig8), THREADS (default 1),
+#   BACKEND (render.py --backend: auto (default), povray, matplotlib).
+# Cost (one core): --quick 20 steps of each run and 300x300 pictures: ~20 s. --full the
+#   examples' 3000 steps each (the last frame, step 3000, is drawn) and 900x900 pictures:
+#   ~4 + 3 + 4 min of runs on one core, under a minute of rendering.
+set -euo pipefail
+
+usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }
+[[ $# -eq 2 ]] || usage
+case "$1" in
+  --quick) steps=(--steps 20); size=300x300 ;;
+  --full) steps=(); size=900x900 ;;
+  *) usage ;;
+esac
+out="$2"
+here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+repo="$(cd "$here/../.." && pwd)"
+mesopart="${MESOPART:-$repo/build/bin/mesopart}"
+work="${WORK:-$repo/out/paper/fig8}"
+threads="${THREADS:-1}"
+py=/usr/bin/python3
+if [[ ! -x "$mesopart" ]]; then
+  echo "fig8.sh: no mesopart binary at $mesopart (build it, or set MESOPART=...)" >&2
+  exit 2
+fi
+mkdir -p "$out" "$work"
+
+rm -f "$out/fig8.csv"
+row=()
+for panel in a:binary_spheres_dpd:"binary sphere mixture" b:rods_dpd:fibres \
+             c:cube_sphere_mixture_dpd:"cuboids (with spheres)"; do
+  IFS=: read -r letter example caption <<< "$panel"
+  rm -rf "$work/$example"
+  "$mesopart" run "$repo/examples/$example.toml" "${steps[@]}" --threads "$threads" \
+    --output-dir "$work/$example" --quiet 2> "$work/$example.log"
+  "$py" "$here/frame_summary.py" "$out/fig8.csv" "$caption" "$work/$example/trajectory.xyz" \
+    --note "examples/$example.toml ${steps[*]}"
+  "$py" "$repo/scripts/render.py" "$work/$example/trajectory.xyz" -o "$out/fig8$letter.png" \
+    --size "$size" --backend "${BACKEND:-auto}"
+  step="$(sed -n 's/^[^,]*,[^,]*,\([0-9]*\),.*/\1/p' "$out/fig8.csv" | tail -1)"
+  row+=("$out/fig8$letter.png" "($letter) $caption, step $step")
+done
+"$py" "$here/picture_row.py" "$out/fig8.png" "${row[@]}"
