@@ -6,6 +6,7 @@
             [--view iso|x|y|z|<az,el>] [--no-box] [--rods auto|spheres|cylinders]
             [--solvent hide|show|<species,...>] [--radius SPECIES=R ...] [--title T]
             [--no-legend] [--director x|y|z|<ax,ay,az>] [--pov SCENE.pov]
+            [--values FILE.csv:COLUMN] [--log]
 
 Spheres are drawn at their radius column, coloured by species (a legend), by rigid body (a
 distinct colour per body, free particles grey), by the tilt of each body's long axis from the
@@ -68,16 +69,13 @@ class Scene:
         self.hidden = 0
 
     def points(self):
-        """Points whose hull holds the scene (for the camera's framing)."""
-        parts = [self.edges.reshape(-1, 3)]
-        for c, r in ((self.sphere_c, self.sphere_r), (self.rod_a, self.rod_r),
-                     (self.rod_b, self.rod_r)):
-            if len(c):
-                parts += [c + r[:, None], c - r[:, None]]
-        pts = np.concatenate([p for p in parts if len(p)]) if any(len(p) for p in parts) else None
-        if pts is None:
+        """Centres and radii whose spheres hold the scene (for the camera's framing)."""
+        c = np.concatenate([self.edges.reshape(-1, 3), self.sphere_c, self.rod_a, self.rod_b])
+        r = np.concatenate([np.zeros(2 * len(self.edges)), self.sphere_r, self.rod_r,
+                            self.rod_r])
+        if not len(c):
             raise UsageError("nothing to draw (every particle is hidden)")
-        return pts
+        return c, r
 
 
 def parse_radius_overrides(items):
@@ -221,6 +219,50 @@ def column_values(frame, spec):
     return v[:, k], spec
 
 
+def body_values(spec, frame, body):
+    """--values FILE.csv:COLUMN: a value per body from a CSV with a `body` column (the body
+    index of the trajectory) or a `fibre` column (the k-th body in increasing body index, as
+    `mesopart analyze fibres --per-fibre` numbers them), and optionally a `step` column (then
+    only the rows of this frame's Step are used). Per particle, nan where no row names its
+    body."""
+    import csv
+    path, sep, name = spec.rpartition(":")
+    if not sep or not path or not name:
+        raise UsageError(f"--values '{spec}': expected FILE.csv:COLUMN")
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise UsageError(f"--values: cannot open '{path}': {e.strerror}")
+    if not rows or name not in rows[0]:
+        have = ", ".join(rows[0].keys()) if rows else "no rows"
+        raise UsageError(f"--values: '{path}' has no column '{name}' ({have})")
+    key = "body" if "body" in rows[0] else "fibre" if "fibre" in rows[0] else None
+    if key is None:
+        raise UsageError(f"--values: '{path}' has neither a body nor a fibre column")
+    if "step" in rows[0]:
+        step = frame.info.get("Step")
+        rows = [r for r in rows if r["step"] != "" and int(r["step"]) == step]
+        if not rows:
+            raise UsageError(f"--values: '{path}' has no row of step {step} (this frame's)")
+    if body is None:
+        raise UsageError("--values: the frame has no body column")
+    ids = np.unique(body[body >= 0])
+    by_body = {}
+    for r in rows:
+        k = int(r[key])
+        if key == "fibre":
+            if not 0 <= k < len(ids):
+                raise UsageError(f"--values: '{path}': fibre {k}, but the frame has "
+                                 f"{len(ids)} bodies")
+            k = int(ids[k])
+        try:
+            by_body[k] = float(r[name])
+        except ValueError:
+            raise UsageError(f"--values: '{path}': column '{name}' holds '{r[name]}'")
+    return np.array([by_body.get(int(b), np.nan) for b in body]), name
+
+
 def body_colours(body):
     """A distinct colour per body: hues a golden-ratio step apart, so that bodies with
     neighbouring indices (neighbours on a lattice) differ; free particles grey."""
@@ -257,6 +299,14 @@ def parse_vector(text, what):
     return v / np.linalg.norm(v)
 
 
+def _unit(values, vmin, vmax, log):
+    """Values onto [0, 1] of the colour map, linearly or logarithmically."""
+    with np.errstate(invalid="ignore", divide="ignore"):
+        if log:
+            return (np.log(values) - np.log(vmin)) / (np.log(vmax) - np.log(vmin))
+        return (values - vmin) / (vmax - vmin)
+
+
 def build_scene(frame, args):
     names = np.asarray(frame.species_names()).astype(str)
     pos = np.asarray(frame.columns["pos"], float) if "pos" in frame.columns else None
@@ -271,6 +321,8 @@ def build_scene(frame, args):
     scene.hidden = int(hide.sum())
     visible_species = [s for s in dict.fromkeys(names.tolist())]
     values = None
+    if args.values:
+        args.color = "values"
     if args.color == "species":
         colour_of = {s: matplotlib.colors.to_rgb(SPECIES_COLOURS[k % len(SPECIES_COLOURS)])
                      for k, s in enumerate(visible_species)}
@@ -282,7 +334,9 @@ def build_scene(frame, args):
     elif args.color == "body":
         rgb = body_colours(body if body is not None else np.full(frame.n, -1))
     else:
-        if args.color == "tilt":
+        if args.values:
+            values, label = body_values(args.values, frame, body)
+        elif args.color == "tilt":
             values = tilt_values(pos, body, parse_vector(args.director, "--director"))
             label = "tilt from director (degrees)"
         else:
@@ -301,12 +355,15 @@ def build_scene(frame, args):
             vmin, vmax = 0.0, 1.0
         if vmax <= vmin:
             vmax = vmin + 1.0
+        if args.log and vmin <= 0:
+            raise UsageError(f"--log: the colour range {vmin:g}..{vmax:g} is not positive")
         try:
             cmap = matplotlib.colormaps[args.cmap]
         except KeyError:
             raise UsageError(f"--cmap '{args.cmap}': not a matplotlib colour map")
-        scene.colorbar = (cmap, vmin, vmax, label)
-        rgb = np.array(cmap(np.clip((values - vmin) / (vmax - vmin), 0, 1)))[:, :3]
+        scene.colorbar = (cmap, vmin, vmax, label, args.log)
+        unit = _unit(values, vmin, vmax, args.log)
+        rgb = np.array(cmap(np.clip(unit, 0, 1)))[:, :3]
         rgb[~np.isfinite(values)] = FREE_GREY
 
     spheres, rods = [], []
@@ -325,7 +382,7 @@ def build_scene(frame, args):
                 a, b, r = rod
                 colour = rgb[idx].mean(axis=0)
                 if values is not None and np.all(np.isfinite(values[idx])):
-                    v = (values[idx].mean() - vmin) / (vmax - vmin)
+                    v = _unit(values[idx].mean(), vmin, vmax, args.log)
                     colour = np.array(cmap(np.clip(v, 0, 1)))[:3]
                 rods.append((a, b, r, colour))
     s = np.concatenate(spheres).astype(int)
@@ -370,11 +427,12 @@ class Camera:
 
 def frame_scene(scene, view, width, height, margin=0.04):
     pts = scene.points()
-    centre = 0.5 * (pts.min(axis=0) + pts.max(axis=0))
+    c, r = pts
+    centre = 0.5 * ((c - r[:, None]).min(axis=0) + (c + r[:, None]).max(axis=0))
     cam = Camera(view, centre)
-    x, y, _ = cam.project(pts)
-    half_w = max(abs(x.min()), abs(x.max()))
-    half_h = max(abs(y.min()), abs(y.max()))
+    x, y, _ = cam.project(c)
+    half_w = max(abs((x - r).min()), abs((x + r).max()))
+    half_h = max(abs((y - r).min()), abs((y + r).max()))
     aspect = width / height
     half_w = max(half_w, half_h * aspect) * (1 + margin)
     return cam, half_w, half_w / aspect, pts
@@ -470,9 +528,14 @@ def _vec(p):
 def povray_scene(scene, cam, half_w, half_h, pts):
     """A .pov scene: a perspective camera on the view direction, framed to hold every point,
     a key and a fill light, one declared texture per colour."""
-    radius = np.linalg.norm(pts - cam.centre, axis=1).max()
+    c, r = pts
+    radius = (np.linalg.norm(c - cam.centre, axis=1) + r).max()
     dist = 3.5 * radius                       # a field of view of about 2 x 16 degrees
-    x, y, d = cam.project(pts)
+    x, y, d = cam.project(c)
+    # a sphere's outline, seen from the camera, reaches r / cos beyond its centre's direction
+    x = np.concatenate([x - r, x + r])
+    y = np.concatenate([y - r, y + r])
+    d = np.concatenate([d, d]) + np.concatenate([r, r])
     aspect = half_w / half_h
     # the tangents of the points' directions from the camera; an off-axis (shifted) frame
     # centres their extent in the image
@@ -541,9 +604,10 @@ def render_povray(scene, cam, half_w, half_h, pts, width, height, pov_path):
 def add_key(fig, scene):
     from matplotlib.patches import Patch
     if scene.colorbar is not None:
-        cmap, vmin, vmax, label = scene.colorbar
-        cax = fig.add_axes([0.875, 0.25, 0.025, 0.5])
-        sm = matplotlib.cm.ScalarMappable(norm=matplotlib.colors.Normalize(vmin, vmax), cmap=cmap)
+        cmap, vmin, vmax, label, log = scene.colorbar
+        cax = fig.add_axes([0.81, 0.25, 0.025, 0.5])
+        norm = (matplotlib.colors.LogNorm if log else matplotlib.colors.Normalize)(vmin, vmax)
+        sm = matplotlib.cm.ScalarMappable(norm=norm, cmap=cmap)
         bar = fig.colorbar(sm, cax=cax)
         bar.set_label(label, fontsize=9)
         bar.ax.tick_params(labelsize=8)
@@ -574,7 +638,7 @@ def render(args):
     scene = build_scene(frame, args)
     # a colour bar takes a strip on the right: the scene is framed in what is left
     bar = scene.colorbar is not None and not args.no_legend
-    scene_w = int(round(width * (0.86 if bar else 1.0)))
+    scene_w = int(round(width * (0.80 if bar else 1.0)))
     cam, half_w, half_h, pts = frame_scene(scene, args.view, scene_w, height)
 
     import matplotlib.pyplot as plt
@@ -609,6 +673,10 @@ def main(argv=None):
                          "velo.z, omega, mass, id, ...)")
     ap.add_argument("--cmap", default="viridis", help="matplotlib colour map for values")
     ap.add_argument("--range", help="LO,HI of the colour bar (default: the values' range)")
+    ap.add_argument("--log", action="store_true", help="a logarithmic colour bar")
+    ap.add_argument("--values", metavar="FILE.csv:COLUMN",
+                    help="colour bodies by a per-body value from a CSV (a body or fibre "
+                         "column, optionally step), e.g. analyze fibres --per-fibre's cluster_size")
     ap.add_argument("--backend", default="auto", choices=["auto", "povray", "matplotlib"])
     ap.add_argument("--size", default="800x800", help="WxH in pixels (default 800x800)")
     ap.add_argument("--view", default="iso", help="iso, x, y, z or AZ,EL in degrees")

@@ -5,7 +5,7 @@
 # backend (povray where installed: scripts/setup installs it, so CI has it); the two species
 # come out as two colour clusters, one of which goes when that species is hidden; rods are
 # found as spherocylinders (also across the boundary), the solvent is hidden by default;
-# a colour column gives a colour bar; bad input is one line on stderr and exit status 2.
+# a colour column gives a colour bar; --values colours bodies from a per-body CSV; bad input is one line on stderr and exit status 2.
 # Usage: tests/cli/render.sh MESOPART SOURCE_DIR
 set -uo pipefail
 bin="$1"; src="$2"
@@ -96,7 +96,8 @@ for name in mix rods; do
 done
 
 # colours <png> <width> <height>: checks the size, prints the fractions of the drawn (not
-# white) pixels near the first two species colours (#4C72B0 blue, #DD8452 orange), by hue.
+# white) pixels near the first two species colours (#4C72B0 blue, #DD8452 orange) and near
+# red (hue 0), by hue.
 colours() {
   "$py" - "$@" <<'EOF'
 import colorsys, sys
@@ -114,7 +115,7 @@ def near(hue):
     return np.mean(np.minimum(d, 1 - d) < 0.04)
 blue = colorsys.rgb_to_hsv(0x4C / 255, 0x72 / 255, 0xB0 / 255)[0]
 orange = colorsys.rgb_to_hsv(0xDD / 255, 0x84 / 255, 0x52 / 255)[0]
-print(f"{near(blue):.3f} {near(orange):.3f}")
+print(f"{near(blue):.3f} {near(orange):.3f} {near(0.0):.3f}")
 EOF
 }
 
@@ -127,7 +128,7 @@ for b in "${backends[@]}"; do
   case "$out" in *"($b, 320x240, step 2: 256 spheres"*) ;; *)
     echo "FAIL: $b: unexpected summary: $out"; fail=1 ;; esac
   if ! fr=$(colours "$work/mix_$b.png" 320 240); then echo "FAIL: $b: $fr"; fail=1; continue; fi
-  read -r blue orange <<< "$fr"
+  read -r blue orange _ <<< "$fr"
   if "$py" -c "import sys; sys.exit(not ($blue > 0.25 and $orange > 0.25))"; then
     echo "ok: $b: two species, two colour clusters (blue $blue, orange $orange of the drawn pixels)"
   else
@@ -136,7 +137,7 @@ for b in "${backends[@]}"; do
   # --solvent B hides species B: its colour goes
   "$py" "$render" "$work/mix/trajectory.xyz" -o "$work/mixA_$b.png" --backend "$b" \
       --size 320x240 --no-legend --solvent B --frame 0 > /dev/null 2>&1 || { echo "FAIL: $b: --solvent B"; fail=1; }
-  read -r blue orange <<< "$(colours "$work/mixA_$b.png" 320 240)"
+  read -r blue orange _ <<< "$(colours "$work/mixA_$b.png" 320 240)"
   if "$py" -c "import sys; sys.exit(not ($blue > 0.5 and $orange < 0.02))"; then
     echo "ok: $b: --solvent B leaves species A alone (blue $blue, orange $orange)"
   else
@@ -170,6 +171,28 @@ out=$("$py" "$render" "$work/cut.xyz" -o "$work/cut.png" --backend matplotlib --
 case "$out" in *"step 7: 0 spheres, 1 rods, 1 hidden"*) echo "ok: a rod across the boundary is one rod; the free He hidden as solvent" ;; *)
   echo "FAIL: rod across the boundary: $out"; fail=1 ;; esac
 
+# --values: a value per body from a CSV (coolwarm: 0 is blue, 1 red)
+for v in 0 1; do
+  printf 'body,v\n0,%s\n' "$v" > "$work/values$v.csv"
+  "$py" "$render" "$work/cut.xyz" -o "$work/values$v.png" --backend matplotlib --size 120x100 \
+    --values "$work/values$v.csv:v" --range 0,1 --cmap coolwarm --no-legend > /dev/null 2>&1 ||
+    { echo "FAIL: --values $v"; fail=1; }
+done
+read -r _ _ red0 <<< "$(colours "$work/values0.png" 120 100)"
+read -r _ _ red1 <<< "$(colours "$work/values1.png" 120 100)"
+if "$py" -c "import sys; sys.exit(not ($red0 < 0.05 and $red1 > 0.5))"; then
+  echo "ok: --values colours the body by its row (red $red0 of it at 0, $red1 at 1)"
+else
+  echo "FAIL: --values: red $red0 of the body at value 0, $red1 at 1"; fail=1
+fi
+# the per-fibre table of mesopart analyze fibres colours the rods (its fibre and step columns)
+"$bin" analyze fibres "$work/rods/trajectory.xyz" --delta 0.5 --out "$work/net.csv" \
+  --per-fibre "$work/fibres.csv" > /dev/null 2>&1 || { echo "FAIL: mesopart analyze fibres"; fail=1; }
+out=$("$py" "$render" "$work/rods/trajectory.xyz" -o "$work/fib.png" --backend matplotlib \
+    --size 100x100 --values "$work/fibres.csv:cluster_size" 2>&1)
+case "$out" in *"8 rods"*) echo "ok: --values from analyze fibres --per-fibre" ;; *)
+  echo "FAIL: --values from --per-fibre: $out"; fail=1 ;; esac
+
 # bad input: one line on stderr, exit status 2, no traceback
 expect_error() {  # expect_error <text in the message> <render.py arguments...>
   local want="$1"; shift
@@ -187,6 +210,8 @@ expect_error "holds 3 frame(s)" "$work/mix/trajectory.xyz" -o "$work/x.png" --fr
 expect_error "no column 'speed'" "$work/mix/trajectory.xyz" -o "$work/x.png" --color speed
 expect_error "no species 'C'" "$work/mix/trajectory.xyz" -o "$work/x.png" --solvent C
 expect_error "expected WxH" "$work/mix/trajectory.xyz" -o "$work/x.png" --size 300
+expect_error "has no column 'w'" "$work/cut.xyz" -o "$work/x.png" --values "$work/values0.csv:w"
+expect_error "cannot open '$work/no.csv'" "$work/cut.xyz" -o "$work/x.png" --values "$work/no.csv:v"
 head -c 2000 "$work/mix/trajectory.xyz" > "$work/cut_short.xyz"
 expect_error "file ends inside a frame" "$work/cut_short.xyz" -o "$work/x.png"
 exit $fail
