@@ -9,13 +9,13 @@
 # Usage: validation/paper/fig1.sh --quick|--full OUT
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig1), THREADS (default 1),
 #   BACKEND (render.py --backend: auto (default), povray, matplotlib).
-# Cost (one core): --quick a 360x360 picture, ~5 s; --full 1400x1400 (povray), ~25 s.
+# Cost (one core): --quick a 360x360 picture, ~5 s; --full 1000x1000 (povray), ~15 s.
 # Both modes draw the same frame (a 0-step run): only the picture's size differs.
 set -euo pipefail
 
 usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }
 [[ $# -eq 2 ]] || usage
-case "$1" in --quick) size=360x360 ;; --full) size=1400x1400 ;; *) usage ;; esac
+case "$1" in --quick) size=360x360 ;; --full) size=1000x1000 ;; *) usage ;; esac
 out="$2"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"

@@ -10,13 +10,13 @@
 # Usage: validation/paper/fig2.sh --quick|--full OUT
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig2), THREADS (unused:
 #   nothing is run), BACKEND (render.py --backend: auto (default), povray, matplotlib).
-# Cost (one core): --quick 240x240 per cube, ~6 s; --full 700x700 per cube (povray), ~15 s.
+# Cost (one core): --quick 240x240 per cube, ~6 s; --full 500x500 per cube (povray), ~12 s.
 # Both modes draw the same bodies: only the pictures' size differs.
 set -euo pipefail
 
 usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }
 [[ $# -eq 2 ]] || usage
-case "$1" in --quick) size=240x240 ;; --full) size=700x700 ;; *) usage ;; esac
+case "$1" in --quick) size=240x240 ;; --full) size=500x500 ;; *) usage ;; esac
 out="$2"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"

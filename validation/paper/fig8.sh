@@ -13,7 +13,7 @@
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig8), THREADS (default 1),
 #   BACKEND (render.py --backend: auto (default), povray, matplotlib).
 # Cost (one core): --quick 20 steps of each run and 300x300 pictures: ~20 s. --full the
-#   examples' 3000 steps each (the last frame, step 3000, is drawn) and 900x900 pictures:
+#   examples' 3000 steps each (the last frame, step 3000, is drawn) and 700x700 pictures:
 #   ~4 + 3 + 4 min of runs on one core, under a minute of rendering.
 set -euo pipefail
 
@@ -21,7 +21,7 @@ usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }
 [[ $# -eq 2 ]] || usage
 case "$1" in
   --quick) steps=(--steps 20); size=300x300 ;;
-  --full) steps=(); size=900x900 ;;
+  --full) steps=(); size=700x700 ;;
   *) usage ;;
 esac
 out="$2"

@@ -20,12 +20,12 @@
 # Cost: --quick: 125 fibres in 4650 solvent beads (the example with count = 125 and the solvent
 #   scaled to rho = 3; frames every 20 steps), 40 steps, 300x300 pictures: ~15 s on one core.
 #   --full: the example as it is, 6000 steps (t = 120) of 53,250 beads: ~15 min on 2 cores
-#   (THREADS=2), ~30 min on one; 800x800 pictures, ~1 min.
+#   (THREADS=2), ~30 min on one; 700x700 pictures, ~1 min.
 set -euo pipefail
 
 usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }
 [[ $# -eq 2 ]] || usage
-case "$1" in --quick) mode=quick; size=300x300 ;; --full) mode=full; size=800x800 ;; *) usage ;; esac
+case "$1" in --quick) mode=quick; size=300x300 ;; --full) mode=full; size=700x700 ;; *) usage ;; esac
 out="$2"
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
 repo="$(cd "$here/../.." && pwd)"
