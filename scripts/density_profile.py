@@ -8,12 +8,13 @@ extended-XYZ trajectory that mesopart wrote (examples/dpd_binary_demix.toml), as
 The profile is the count of each species in slabs across the axis divided by the slab volume
 (positions wrapped into the box). It also prints the demixing order parameter
 <|n_A - n_B| / (n_A + n_B)> over the slabs for the first two species: near 0 when mixed,
-near 1 when the species sit in separate slabs. Needs only numpy and matplotlib (Agg backend).
+near 1 when the species sit in separate slabs. Needs only numpy and matplotlib (Agg backend);
+reads the frame with scripts/extxyz_frames.py (species by their input names, species_name).
 A missing file or a bad frame is a message on stderr and exit status 2.
 """
 
 import argparse
-import re
+import os
 import sys
 
 import matplotlib
@@ -23,51 +24,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 
-class UsageError(Exception):
-    """A problem with the input the user gave: reported on stderr, exit status 2."""
-
-
-def read_frames(path):
-    """Yields (lattice 3x3, origin 3, species list, positions Nx3) for each frame."""
-    try:
-        f = open(path)
-    except OSError as e:
-        raise UsageError(f"cannot open '{path}': {e.strerror}")
-    with f:
-        while True:
-            line = f.readline()
-            if not line:
-                return
-            if not line.strip():
-                continue
-            n = int(line)
-            comment = f.readline()
-            lattice = re.search(r'Lattice="([^"]*)"', comment)
-            props = re.search(r"Properties=(\S+)", comment)
-            if not lattice or not props:
-                raise UsageError(f"'{path}': frame without Lattice or Properties")
-            cell = np.array([float(v) for v in lattice.group(1).split()]).reshape(3, 3)
-            origin_match = re.search(r'Origin="([^"]*)"', comment)
-            origin = (np.array([float(v) for v in origin_match.group(1).split()])
-                      if origin_match else np.zeros(3))
-            # Column layout from Properties=name:type:count:...
-            fields = props.group(1).split(":")
-            column, species_col, pos_col = 0, None, None
-            for k in range(0, len(fields), 3):
-                name, count = fields[k], int(fields[k + 2])
-                if name == "species":
-                    species_col = column
-                if name == "pos":
-                    pos_col = column
-                column += count
-            if species_col is None or pos_col is None:
-                raise UsageError(f"'{path}': frame has no species or pos column")
-            species, pos = [], np.empty((n, 3))
-            for i in range(n):
-                parts = f.readline().split()
-                species.append(parts[species_col])
-                pos[i] = [float(v) for v in parts[pos_col:pos_col + 3]]
-            yield cell, origin, species, pos
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from extxyz_frames import ExtxyzError, read_frame  # noqa: E402
 
 
 def main(argv=None):
@@ -81,16 +39,12 @@ def main(argv=None):
     ap.add_argument("--title")
     args = ap.parse_args(argv)
     try:
-        frames = list(read_frames(args.trajectory))
-        if not frames:
-            raise UsageError(f"'{args.trajectory}' holds no frame")
-        if not -len(frames) <= args.frame < len(frames):
-            raise UsageError(f"--frame {args.frame}: '{args.trajectory}' holds {len(frames)} "
-                             "frame(s)")
-        cell, origin, species, pos = frames[args.frame]
-    except UsageError as e:
+        frame = read_frame(args.trajectory, args.frame)
+    except ExtxyzError as e:
         print(f"density_profile.py: {e}", file=sys.stderr)
         return 2
+    cell, origin, pos = frame.cell, frame.origin, frame.columns["pos"]
+    species = list(frame.species_names())
     d = "xyz".index(args.axis)
     lengths = np.diag(cell)
     coord = np.mod(pos[:, d] - origin[d], lengths[d])
