@@ -16,7 +16,8 @@
 #
 # Usage: validation/paper/fig9.sh --quick|--full OUT
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig9), THREADS (default 1),
-#   BACKEND (render.py --backend: auto (default), povray, matplotlib).
+#   BACKEND (render.py --backend: auto (default), povray, matplotlib), REUSE=1 (draw again
+#   from the run already in WORK, made by this mode, instead of running it again).
 # Cost: --quick: 125 fibres in 4650 solvent beads (the example with count = 125 and the solvent
 #   scaled to rho = 3; frames every 20 steps), 40 steps, 300x300 pictures: ~15 s on one core.
 #   --full: the example as it is, 6000 steps (t = 120) of 53,250 beads: ~15 min on 2 cores
@@ -51,9 +52,15 @@ if [[ $mode == quick ]]; then
 else
   input="$example"; steps=""
 fi
-rm -rf "$work/run"
-INPUT="$input" STEPS="$steps" WORK="$work/run" PLOTS="$work/plots" THREADS="$threads" \
-  MESOPART="$mesopart" "$repo/validation/fibre_network/run.sh"
+if [[ "${REUSE:-}" == 1 && -s "$work/plots/results.csv" && -s "$work/run/fibres.csv" &&
+      "$(cat "$work/mode" 2> /dev/null)" == "$mode" ]]; then
+  echo "fig9.sh: REUSE=1: drawing the $mode run already in $work/run"
+else
+  rm -rf "$work/run" "$work/plots" "$work/mode"
+  INPUT="$input" STEPS="$steps" WORK="$work/run" PLOTS="$work/plots" THREADS="$threads" \
+    MESOPART="$mesopart" "$repo/validation/fibre_network/run.sh"
+  echo "$mode" > "$work/mode"
+fi
 
 traj="$work/run/trajectory.xyz"
 cp "$work/plots/results.csv" "$out/fig9.csv"
@@ -66,14 +73,17 @@ for frame in 0 last; do
     --note "$([[ $mode == quick ]] && echo "quick: 125 fibres, $steps steps" || echo "examples/fibres_dpd.toml")"
   s2="$(tail -1 "$out/fig9_frames.csv" | "$py" -c 'import csv,sys; r=next(csv.reader(sys.stdin)); print(r[13])')"
   step="$(tail -1 "$out/fig9_frames.csv" | cut -d, -f3)"
+  t="$(printf '%.3g' "$(tail -1 "$out/fig9_frames.csv" | cut -d, -f4)")"
   "$py" "$repo/scripts/render.py" "$traj" --frame "$frame" -o "$work/tilt_$letter.png" \
     --color tilt --size "$size" --backend "${BACKEND:-auto}"
+  fibres="$(tail -1 "$out/fig9_frames.csv" | cut -d, -f6)"
   "$py" "$repo/scripts/render.py" "$traj" --frame "$frame" -o "$work/clusters_$letter.png" \
-    --values "$work/run/fibres.csv:cluster_size" --log --cmap plasma --size "$size" \
+    --values "$work/run/fibres.csv:cluster_size" --log --range "1,$fibres" --cmap plasma \
+    --size "$size" \
     --backend "${BACKEND:-auto}"
   what=$([[ $frame == 0 ]] && echo "initial nematic array" || echo "after DPD relaxation")
-  tilt+=("$work/tilt_$letter.png" "($letter) $what: step $step, S2 = $s2")
-  clusters+=("$work/clusters_$letter.png" "($letter) step $step: coloured by cluster size")
+  tilt+=("$work/tilt_$letter.png" "($letter) $what: step $step (t = $t), S2 = $s2")
+  clusters+=("$work/clusters_$letter.png" "($letter) step $step (t = $t): coloured by cluster size")
 done
 "$py" "$here/picture_row.py" "$out/fig9.png" "${tilt[@]}"
 "$py" "$here/picture_row.py" "$out/fig9_clusters.png" "${clusters[@]}"
