@@ -307,6 +307,16 @@ def _unit(values, vmin, vmax, log):
         return (values - vmin) / (vmax - vmin)
 
 
+def ordered_species(frame, names):
+    """The species in the order of their smallest particle id (ids follow the particles, so
+    every frame of a run colours a species alike), else of first appearance."""
+    first = list(dict.fromkeys(names.tolist()))
+    if "id" not in frame.columns:
+        return first
+    ids = np.asarray(frame.columns["id"])
+    return sorted(first, key=lambda s: ids[names == s].min())
+
+
 def build_scene(frame, args):
     names = np.asarray(frame.species_names()).astype(str)
     pos = np.asarray(frame.columns["pos"], float) if "pos" in frame.columns else None
@@ -319,15 +329,15 @@ def build_scene(frame, args):
 
     scene = Scene()
     scene.hidden = int(hide.sum())
-    visible_species = [s for s in dict.fromkeys(names.tolist())]
+    species_order = ordered_species(frame, names)
     values = None
     if args.values:
         args.color = "values"
     if args.color == "species":
         colour_of = {s: matplotlib.colors.to_rgb(SPECIES_COLOURS[k % len(SPECIES_COLOURS)])
-                     for k, s in enumerate(visible_species)}
+                     for k, s in enumerate(species_order)}
         rgb = np.array([colour_of[s] for s in names.tolist()])
-        for s in visible_species:
+        for s in species_order:
             shown = int(np.sum((names == s) & ~hide))
             if shown:
                 scene.legend.append((f"{s} ({shown})", colour_of[s]))

@@ -171,6 +171,27 @@ out=$("$py" "$render" "$work/cut.xyz" -o "$work/cut.png" --backend matplotlib --
 case "$out" in *"step 7: 0 spheres, 1 rods, 1 hidden"*) echo "ok: a rod across the boundary is one rod; the free He hidden as solvent" ;; *)
   echo "FAIL: rod across the boundary: $out"; fail=1 ;; esac
 
+# a species keeps its colour in every frame, whatever the order of the lines: the order of the
+# smallest particle id decides (A, id 0, is the first colour, blue, in both frames)
+cat > "$work/order.xyz" <<'EOF'
+2
+Lattice="4 0 0 0 4 0 0 0 4" Properties=id:I:1:species:S:1:pos:R:3:radius:R:1:species_name:S:1 Step=0 pbc="T T T"
+0 H 1 2 2 0.8 A
+1 He 3 2 2 0.8 B
+2
+Lattice="4 0 0 0 4 0 0 0 4" Properties=id:I:1:species:S:1:pos:R:3:radius:R:1:species_name:S:1 Step=1 pbc="T T T"
+1 He 3 2 2 0.8 B
+0 H 1 2 2 0.8 A
+EOF
+"$py" "$render" "$work/order.xyz" -o "$work/order.png" --backend matplotlib --size 100x100 \
+  --solvent B --no-legend > /dev/null 2>&1 || { echo "FAIL: render of order.xyz"; fail=1; }
+read -r blue orange _ <<< "$(colours "$work/order.png" 100 100)"
+if "$py" -c "import sys; sys.exit(not ($blue > 0.5 and $orange < 0.05))"; then
+  echo "ok: species colours follow the particle ids, not the line order"
+else
+  echo "FAIL: A should be blue in the last frame too: blue $blue, orange $orange"; fail=1
+fi
+
 # --values: a value per body from a CSV (coolwarm: 0 is blue, 1 red)
 for v in 0 1; do
   printf 'body,v\n0,%s\n' "$v" > "$work/values$v.csv"

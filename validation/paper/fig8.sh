@@ -11,7 +11,8 @@
 #
 # Usage: validation/paper/fig8.sh --quick|--full OUT
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig8), THREADS (default 1),
-#   BACKEND (render.py --backend: auto (default), povray, matplotlib).
+#   BACKEND (render.py --backend: auto (default), povray, matplotlib), REUSE=1 (draw again
+#   from the runs already in WORK, made by this mode, instead of running them again).
 # Cost (one core): --quick 20 steps of each run and 300x300 pictures: ~20 s. --full the
 #   examples' 3000 steps each (the last frame, step 3000, is drawn) and 700x700 pictures:
 #   ~4 + 3 + 4 min of runs on one core, under a minute of rendering.
@@ -42,9 +43,15 @@ row=()
 for panel in a:binary_spheres_dpd:"binary sphere mixture" b:rods_dpd:fibres \
              c:cube_sphere_mixture_dpd:"cuboids (with spheres)"; do
   IFS=: read -r letter example caption <<< "$panel"
-  rm -rf "$work/$example"
-  "$mesopart" run "$repo/examples/$example.toml" "${steps[@]}" --threads "$threads" \
-    --output-dir "$work/$example" --quiet 2> "$work/$example.log"
+  if [[ "${REUSE:-}" == 1 && -s "$work/$example/trajectory.xyz" &&
+        "$(cat "$work/$example.mode" 2> /dev/null)" == "$1" ]]; then
+    echo "fig8.sh: REUSE=1: drawing the run already in $work/$example"
+  else
+    rm -rf "$work/$example" "$work/$example.mode"
+    "$mesopart" run "$repo/examples/$example.toml" "${steps[@]}" --threads "$threads" \
+      --output-dir "$work/$example" --quiet 2> "$work/$example.log"
+    echo "$1" > "$work/$example.mode"
+  fi
   "$py" "$here/frame_summary.py" "$out/fig8.csv" "$caption" "$work/$example/trajectory.xyz" \
     --note "examples/$example.toml ${steps[*]}"
   "$py" "$repo/scripts/render.py" "$work/$example/trajectory.xyz" -o "$out/fig8$letter.png" \
