@@ -9,7 +9,7 @@
 # Usage: validation/paper/fig1.sh --quick|--full OUT
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig1), THREADS (default 1),
 #   BACKEND (render.py --backend: auto (default), povray, matplotlib).
-# Cost (one core): --quick a 360x360 picture, ~5 s; --full 1000x1000 (povray), ~15 s.
+# Cost (CPU time, one core): --quick a 360x360 picture, ~8 s; --full 1000x1000 (povray), ~15 s.
 # Both modes draw the same frame (a 0-step run): only the picture's size differs.
 set -euo pipefail
 

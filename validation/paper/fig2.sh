@@ -10,7 +10,7 @@
 # Usage: validation/paper/fig2.sh --quick|--full OUT
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig2), THREADS (unused:
 #   nothing is run), BACKEND (render.py --backend: auto (default), povray, matplotlib).
-# Cost (one core): --quick 240x240 per cube, ~6 s; --full 500x500 per cube (povray), ~12 s.
+# Cost (CPU time, one core): --quick 240x240 per cube, ~9 s; --full 500x500 per cube (povray), ~12 s.
 # Both modes draw the same bodies: only the pictures' size differs.
 set -euo pipefail
 

@@ -13,9 +13,10 @@
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig8), THREADS (default 1),
 #   BACKEND (render.py --backend: auto (default), povray, matplotlib), REUSE=1 (draw again
 #   from the runs already in WORK, made by this mode, instead of running them again).
-# Cost (one core): --quick 20 steps of each run and 300x300 pictures: ~20 s. --full the
+# Cost (CPU time, one core): --quick 20 steps of each run and 300x300 pictures: ~12 s. --full the
 #   examples' 3000 steps each (the last frame, step 3000, is drawn) and 700x700 pictures:
-#   ~4 + 3 + 4 min of runs on one core, under a minute of rendering.
+#   measured 385 + 161 + 330 s wall with THREADS=2 on the shared 2-core machine (load ~7),
+#   ~16 s of CPU for the pictures.
 set -euo pipefail
 
 usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }

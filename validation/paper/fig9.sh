@@ -20,8 +20,9 @@
 #   from the run already in WORK, made by this mode, instead of running it again).
 # Cost: --quick: 125 fibres in 4650 solvent beads (the example with count = 125 and the solvent
 #   scaled to rho = 3; frames every 20 steps), 40 steps, 300x300 pictures: ~15 s on one core.
-#   --full: the example as it is, 6000 steps (t = 120) of 53,250 beads: ~15 min on 2 cores
-#   (THREADS=2), ~30 min on one; 700x700 pictures, ~1 min.
+#   --full: the example as it is, 6000 steps (t = 120) of 53,250 beads: 559 s wall on 2 threads
+#   at load 2-4 (docs/fibres.md), 2040 s (14.7 min of CPU) at load 7-8; 700x700 pictures,
+#   ~1 min of CPU.
 set -euo pipefail
 
 usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }
