@@ -5,7 +5,7 @@
 # cube_sphere_mixture_dpd.toml (32 cubes of 27 fused beads with 32 spheres; the repository has
 # no suspension of cubes alone) --- each in ~5000 solvent beads, and draws the last trajectory
 # frame of each with scripts/render.py (the solvent hidden, colours by species), side by side.
-# Writes OUT/fig8.png, the three pictures OUT/fig8a.png, fig8b.png, fig8c.png, and OUT/fig8.csv
+# Writes OUT/fig8.png (the three pictures, each also WORK/fig8a.png, fig8b.png, fig8c.png), OUT/fig8.csv
 # (validation/paper/frame_summary.py per panel: step, bodies, species, box, the colloids'
 # volume fraction, S2 of the rods).
 #
@@ -55,9 +55,9 @@ for panel in a:binary_spheres_dpd:"binary sphere mixture" b:rods_dpd:fibres \
   fi
   "$py" "$here/frame_summary.py" "$out/fig8.csv" "$caption" "$work/$example/trajectory.xyz" \
     --note "examples/$example.toml ${steps[*]}"
-  "$py" "$repo/scripts/render.py" "$work/$example/trajectory.xyz" -o "$out/fig8$letter.png" \
+  "$py" "$repo/scripts/render.py" "$work/$example/trajectory.xyz" -o "$work/fig8$letter.png" \
     --size "$size" --backend "${BACKEND:-auto}"
   step="$(sed -n 's/^[^,]*,[^,]*,\([0-9]*\),.*/\1/p' "$out/fig8.csv" | tail -1)"
-  row+=("$out/fig8$letter.png" "($letter) $caption, step $step")
+  row+=("$work/fig8$letter.png" "($letter) $caption, step $step")
 done
 "$py" "$here/picture_row.py" "$out/fig8.png" "${row[@]}"
