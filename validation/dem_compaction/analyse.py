@@ -39,30 +39,21 @@ def histograms(path, touch):
     return settled, at(settled), final, at(final)
 
 
-def main():
-    work, out = sys.argv[1], sys.argv[2]
-    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
-    results = []
-    for k, (name, label) in enumerate(SAMPLES):
-        t, strain, stress = lid_rows(os.path.join(work, name, "substrates.csv"))
-        touching = strain > 0
-        axes[0].plot(100 * strain[touching], stress[touching] / 1e3, label=label)
-        g = np.genfromtxt(os.path.join(work, name, "granular.csv"), delimiter=",", names=True)
-        touch = t[touching][0]
-        t_set, (z_set, n_set), t_fin, (z_fin, n_fin) = histograms(
-            os.path.join(work, name, "coordination_histogram.csv"), touch)
-        i_set = np.argmin(abs(g["time"] - t_set))
-        width = 0.4
-        axes[1 + k].bar(z_set - width / 2, n_set / n_set.sum(), width,
-                        label=f"after settling (t = {1e3 * t_set:.0f} ms)")
-        axes[1 + k].bar(z_fin + width / 2, n_fin / n_fin.sum(), width,
-                        label=f"after compaction (strain {100 * strain[-1]:.1f}%)")
-        axes[1 + k].set_title(label, fontsize=10)
-        axes[1 + k].set_xlabel("contacts per grain")
-        axes[1 + k].set_ylabel("fraction of grains")
-        axes[1 + k].legend(fontsize=8)
-        results.append({
-            "sample": name,
+def measure(run_dir):
+    """One compaction run (WORK/<sample>): its stress-strain curve, the contact-number
+    histograms after settling and after compaction, and the scalars of results.csv.
+    validation/paper/fig5.py calls it for every sample, friction pair and seed."""
+    t, strain, stress = lid_rows(os.path.join(run_dir, "substrates.csv"))
+    touching = strain > 0
+    g = np.genfromtxt(os.path.join(run_dir, "granular.csv"), delimiter=",", names=True)
+    touch = t[touching][0]
+    t_set, (z_set, n_set), t_fin, (z_fin, n_fin) = histograms(
+        os.path.join(run_dir, "coordination_histogram.csv"), touch)
+    i_set = np.argmin(abs(g["time"] - t_set))
+    return {
+        "strain": strain[touching], "stress": stress[touching],
+        "settled_histogram": (z_set, n_set), "compacted_histogram": (z_fin, n_fin),
+        "row": {
             "t_settled": t_set,
             "t_lid_touches": touch,
             "z_settled": g["mean_coordination"][i_set],
@@ -73,7 +64,29 @@ def main():
             "phi_compacted": g["packing_fraction"][-1],
             "final_strain": strain[-1],
             "final_stress_pa": stress[-1],
-        })
+        },
+    }
+
+
+def main():
+    work, out = sys.argv[1], sys.argv[2]
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    results = []
+    for k, (name, label) in enumerate(SAMPLES):
+        m = measure(os.path.join(work, name))
+        axes[0].plot(100 * m["strain"], m["stress"] / 1e3, label=label)
+        (z_set, n_set), (z_fin, n_fin) = m["settled_histogram"], m["compacted_histogram"]
+        t_set, final_strain = m["row"]["t_settled"], m["row"]["final_strain"]
+        width = 0.4
+        axes[1 + k].bar(z_set - width / 2, n_set / n_set.sum(), width,
+                        label=f"after settling (t = {1e3 * t_set:.0f} ms)")
+        axes[1 + k].bar(z_fin + width / 2, n_fin / n_fin.sum(), width,
+                        label=f"after compaction (strain {100 * final_strain:.1f}%)")
+        axes[1 + k].set_title(label, fontsize=10)
+        axes[1 + k].set_xlabel("contacts per grain")
+        axes[1 + k].set_ylabel("fraction of grains")
+        axes[1 + k].legend(fontsize=8)
+        results.append({"sample": name, **m["row"]})
     axes[0].set_xlabel("strain of the bed (%)")
     axes[0].set_ylabel("stress on the lid (kPa)")
     axes[0].legend(fontsize=8)
