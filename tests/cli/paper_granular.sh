@@ -46,6 +46,8 @@ for k, sample in enumerate(("s1", "s2")):
         run = os.path.join(d, f"{sample}_mu0.3_0.5_seed{51 + s}")
         os.makedirs(run, exist_ok=True)
         zz = z[3 * k + s]
+        with open(os.path.join(run, "input.toml"), "w") as f:
+            f.write("[particles]\ncount = 100\n")
         with open(os.path.join(run, "substrates.csv"), "w") as f:
             f.write("step,time,species,stress_z,strain\n")
             for i, (t, e) in enumerate(((0.01, 0.0), (0.02, 0.0), (0.03, 0.1), (0.04, 0.2))):

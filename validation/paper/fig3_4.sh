@@ -16,6 +16,7 @@
 #   STIFF_STEPS=n (--full only): stop the 3 GPa pours at step n (default: all 12.5 million,
 #   t = 0.25 s); they write a checkpoint every 500,000 steps, and a later call resumes each
 #   unfinished run from its checkpoint (same input), so the full figure can be made in pieces.
+#   SOFT_STEPS=n the same for the 30 MPa pours (default all 1.25 million, t = 0.25 s).
 #   A run whose input matches a finished one in WORK (to STIFF_STEPS or beyond) is reused,
 #   not re-run. RUNS="stiff_frictional ..." runs only those of the four (no figures).
 #   The runs go to WORK/<run> (--full) and WORK/quick_<run> (--quick).
@@ -51,15 +52,15 @@ if [[ $mode == quick ]]; then
         particles.region_lo='[0.0, 0.0, 5.5e-5]' particles.region_hi='[6.0e-4, 6.0e-4, 3.2e-4]'
         analysis.granular.region_lo='[0.0, 0.0, 5.0e-5]'
         analysis.granular.region_hi='[6.0e-4, 6.0e-4, 2.0e-4]')
-  soft_steps=30000; soft_every=1000
+  soft_steps=30000; soft_every=1000; soft_stop=$soft_steps
   stiff_steps=300000; stiff_every=10000; stiff_stop=$stiff_steps
 else
   size=()
-  soft_steps=1250000; soft_every=5000
+  soft_steps=1250000; soft_every=5000; soft_stop="${SOFT_STEPS:-$soft_steps}"
   stiff_steps=12500000; stiff_every=50000; stiff_stop="${STIFF_STEPS:-$stiff_steps}"
 fi
-if [[ ! $stiff_stop =~ ^[1-9][0-9]*$ ]]; then
-  echo "fig3_4.sh: STIFF_STEPS is a number of steps, not '$stiff_stop'" >&2; exit 2
+if [[ ! $stiff_stop =~ ^[1-9][0-9]*$ || ! $soft_stop =~ ^[1-9][0-9]*$ ]]; then
+  echo "fig3_4.sh: STIFF_STEPS and SOFT_STEPS are numbers of steps" >&2; exit 2
 fi
 # The toy runs live beside the full ones (WORK/quick_<run>), never in their place.
 prefix=""
@@ -99,9 +100,9 @@ for run in $runs; do
     stiff_frictional) pour "$run" pour.toml 3.0e9 2.0e-8 $stiff_steps $stiff_every "$stiff_stop" ;;
     stiff_frictionless)
       pour "$run" pour_frictionless.toml 3.0e9 2.0e-8 $stiff_steps $stiff_every "$stiff_stop" ;;
-    soft_frictional) pour "$run" pour.toml 3.0e7 2.0e-7 $soft_steps $soft_every $soft_steps ;;
+    soft_frictional) pour "$run" pour.toml 3.0e7 2.0e-7 $soft_steps $soft_every "$soft_stop" ;;
     soft_frictionless)
-      pour "$run" pour_frictionless.toml 3.0e7 2.0e-7 $soft_steps $soft_every $soft_steps ;;
+      pour "$run" pour_frictionless.toml 3.0e7 2.0e-7 $soft_steps $soft_every "$soft_stop" ;;
     *) echo "fig3_4.sh: RUNS: no run '$run'" >&2; exit 2 ;;
   esac
 done

@@ -19,6 +19,7 @@ import csv
 import math
 import os
 import sys
+import tomllib
 
 import numpy as np
 import matplotlib
@@ -126,7 +127,9 @@ def main():
             ax.set_ylabel(f"fraction of grains (mean of {seeds} seeds ± SE)")
             ax.legend(fontsize=7)
     moduli = f"E = {young / 1e6:.0f} MPa and {3 * young / 1e6:.0f} MPa"
-    head = "TOY (--quick): 60 grains" if mode == "quick" else "1800 grains"
+    first = os.path.join(work, f"{prefix}s1_mu{pairs[0][0]}_{pairs[0][1]}_seed51", "input.toml")
+    grains = tomllib.load(open(first, "rb"))["particles"]["count"]
+    head = f"TOY (--quick): {grains} grains" if mode == "quick" else f"{grains} grains"
     fig.suptitle(f"Fig. 5: contacts per grain, S1 against S2, {head}, {moduli}", fontsize=10)
     fig.tight_layout()
     fig.savefig(os.path.join(out, "fig5.png"), dpi=120)

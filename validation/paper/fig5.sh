@@ -15,7 +15,9 @@
 # Usage: validation/paper/fig5.sh --quick|--full OUT
 #   MESOPART (default build/bin/mesopart), WORK (default out/paper/fig5), THREADS (default 1),
 #   SEEDS (default 3, at least 2), FIG5_MODULI = soft (default: 30 / 90 MPa, the examples') or
-#   paper (3 / 9 GPa, dt 10x smaller). A run whose input matches a finished one in WORK is
+#   paper (3 / 9 GPa, dt 10x smaller), FIG5_GRAINS (default 1800, the paper's; fewer: an
+#   intermediate size, the cross-section shrunk to keep the bed's height, runs in
+#   WORK/n<grains>_...). A run whose input matches a finished one in WORK is
 #   reused. --full exits 1 when a difference is resolved the other way (a FAIL). The runs go
 #   to WORK/<sample>_mu<k>_<s>_seed<n> (--full) and WORK/quick_... (--quick).
 # Moduli: at the same stress / E the packing geometry is the same, and 30 MPa grains run 10x
@@ -61,6 +63,18 @@ every=(output.thermo.every=$((2000 * scale)) output.substrates.every=$((200 * sc
 # pipeline, toy statistics.
 size=()
 prefix=""      # the toy runs live beside the full ones (WORK/quick_<run>), never in their place
+grains="${FIG5_GRAINS:-1800}"
+if [[ $mode == full && $grains != 1800 ]]; then
+  # A smaller cross-section with the same bed height: L = 1.2 mm sqrt(grains / 1800).
+  if [[ ! $grains =~ ^[1-9][0-9]*$ ]] || (( grains < 200 || grains % 2 )); then
+    echo "fig5.sh: FIG5_GRAINS is an even number of grains, at least 200" >&2; exit 2
+  fi
+  side=$("$py" -c "print(f'{1.2e-3 * ($grains / 1800) ** 0.5:.6g}')")
+  size=(box.hi="[$side, $side, 2.4e-3]" particles.count="$grains"
+        particles.region_hi="[$side, $side, 2.2e-3]"
+        analysis.granular.region_hi="[$side, $side, 8.0e-4]")
+  prefix="n${grains}_"
+fi
 if [[ $mode == quick ]]; then
   prefix=quick_
   steps=$((60000 * scale))
