@@ -4,8 +4,8 @@
 Reads WORK/{soft,stiff}_{frictional,frictionless}/granular.csv and input.toml; writes to OUT
 fig3.png (packing fraction against time), fig4.png (<Z> against time), fig3.csv and fig4.csv
 (the curves, one row per run and sample) and fig3_4_settled.csv (per run: E, mu, the time
-reached, and the end values of validation/dem_pour/analyse.py's settled(): the last 10% of the
-run). It also prints, per material, how often during the settling the frictionless curve lies
+reached, the end values of validation/dem_pour/analyse.py's settled(): the last 10% of the
+run, and phi and <Z> at the last time all four runs reached). It also prints, per material, how often during the settling the frictionless curve lies
 below the frictional one: the paper's sentence "both rho and <Z> were indeed consistently
 lower throughout the simulation for the frictionless particles".
 Usage: fig3_4.py WORK OUT quick|full [PREFIX]   (the runs are WORK/PREFIX<run>)
@@ -63,6 +63,14 @@ def main():
                             "mean_coordination": d["mean_coordination"][i],
                             "mean_coordination_without_rattlers":
                                 d["mean_coordination_without_rattlers"][i]})
+    # The runs may end at different times (the 3 GPa pours cost 10x more steps): compare them
+    # also at the last sample all four have.
+    t_common = min(d["time"][-1] for d in data.values())
+    for r in settled_rows:
+        d = data[r["run"]]
+        i = int(np.argmin(abs(d["time"] - t_common)))
+        r.update({"t_common_s": d["time"][i], "phi_at_t_common": d["packing_fraction"][i],
+                  "z_at_t_common": d["mean_coordination"][i]})
     slab = "slab z = 0.05-0.2 mm" if mode == "quick" else "slab z = 0.2-0.45 mm"
     size = "TOY (--quick): 50 grains, 6 ms" if mode == "quick" else "1000 grains"
     if mode == "full":
@@ -83,7 +91,9 @@ def main():
         print(f"{r['run']:>19} (E = {r['young_pa']:.0e} Pa, mu = {r['mu_s']}, to t = "
               f"{1e3 * r['t_end_s']:.0f} ms): phi = {r['phi']:.4f} +- {r['phi_std']:.4f}, "
               f"<Z> = {r['z']:.3f} +- {r['z_std']:.3f}, without rattlers "
-              f"{r['z_without_rattlers']:.3f}, KE at the end {r['kinetic_energy_end']:.3g} J")
+              f"{r['z_without_rattlers']:.3f}, KE at the end {r['kinetic_energy_end']:.3g} J; "
+              f"at t = {1e3 * r['t_common_s']:.0f} ms: phi = {r['phi_at_t_common']:.4f}, "
+              f"<Z> = {r['z_at_t_common']:.3f}")
     for material in ("stiff", "soft"):
         a, b = data[f"{material}_frictionless"], data[f"{material}_frictional"]
         print(f"{material}: frictionless below frictional in "
