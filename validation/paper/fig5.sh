@@ -17,9 +17,10 @@
 #   SEEDS (default 3, at least 2), FIG5_MODULI = soft (default: 30 / 90 MPa, the examples') or
 #   paper (3 / 9 GPa, dt 10x smaller), FIG5_GRAINS (default 1800, the paper's; fewer: an
 #   intermediate size, the cross-section shrunk to keep the bed's height, runs in
-#   WORK/n<grains>_...). A run whose input matches a finished one in WORK is
-#   reused. --full exits 1 when a difference is resolved the other way (a FAIL). The runs go
-#   to WORK/<sample>_mu<k>_<s>_seed<n> (--full) and WORK/quick_... (--quick).
+#   WORK/n<grains>_...). A run whose input matches a finished one in WORK is reused.
+#   --full exits 1 when a difference is resolved the other way (a FAIL). The runs go to
+#   WORK/<sample>_mu<k>_<s>_seed<n> (--full), WORK/quick_... (--quick), and with the paper's
+#   moduli WORK/gpa_...
 # Moduli: at the same stress / E the packing geometry is the same, and 30 MPa grains run 10x
 #   fewer steps (dt ~ E^-1/2), so the default is the examples' soft grains; the paper's
 #   3 / 9 GPa (FIG5_MODULI=paper) take 3 million steps a run instead of 300,000.
@@ -85,6 +86,7 @@ if [[ $mode == quick ]]; then
         analysis.granular.region_hi='[6.0e-4, 6.0e-4, 2.5e-4]'
         "output.trajectory.every=$steps")
 fi
+[[ $moduli == paper ]] && prefix="gpa_$prefix"   # never in the place of the soft runs
 
 # compaction SAMPLE EXAMPLE NMATERIALS LID MU_K MU_S SEED: LID is the index of the lid's
 # [[species]] table in EXAMPLE (its start and speed change in --quick).
