@@ -21,10 +21,12 @@
 #   not re-run. RUNS="stiff_frictional ..." runs only those of the four (no figures).
 #   The runs go to WORK/<run> (--full) and WORK/quick_<run> (--quick).
 # Cost (one core of the 2-core build machine, mesopart Release):
-#   --quick: 50 grains in a 0.6 x 0.6 mm column, 6 ms of fall: ~20 s in all.
-#   --full:  30 MPa pours 1.25 M steps each, ~5 min each; 3 GPa pours 12.5 M steps each
-#            (10x the steps: dt ~ E^-1/2 at the same physical time), ~4300 steps/s, so
-#            ~50 min each: ~2 h for the four, run one after the other.
+#   --quick: 50 grains in a 0.6 x 0.6 mm column, 6 ms of fall: 28 s wall, 21 s CPU
+#            (measured at load 2.5-4).
+#   --full:  30 MPa pours 1.25 M steps each, 4-12 min each; 3 GPa pours 12.5 M steps each
+#            (10x the steps: dt ~ E^-1/2 at the same physical time), 5100 steps/s on a free
+#            core (41 min each) to 2160 steps/s at load 7 (1.6 h each): 1.5-3.5 h for the
+#            four, one after the other. docs/paper/fig3_4.md: what was run.
 set -euo pipefail
 
 usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }

@@ -25,8 +25,10 @@
 #   fewer steps (dt ~ E^-1/2), so the default is the examples' soft grains; the paper's
 #   3 / 9 GPa (FIG5_MODULI=paper) take 3 million steps a run instead of 300,000.
 # Cost (one core of the 2-core build machine): --quick (60 grains in a 0.6 x 0.6 mm cell,
-#   12 runs of 60,000 steps) ~30 s; --full soft: 12 runs of 300,000 steps with 2100
-#   particles, ~2.5 min each, ~30 min; --full FIG5_MODULI=paper: ~25 min each, ~5 h.
+#   12 runs of 60,000 steps) 28 s wall, 28 s CPU (load 2.5-4); --full soft: 12 runs of
+#   300,000 steps with ~2100 particles, ~2.5 min each on a free core, ~30 min (measured with
+#   FIG5_GRAINS=600: 160 s of CPU a run at load 7); --full FIG5_MODULI=paper: ~25 min a run,
+#   ~5 h. docs/paper/fig5.md: what was run.
 set -euo pipefail
 
 usage() { echo "usage: $0 --quick|--full OUT" >&2; exit 2; }
