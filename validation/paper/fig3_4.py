@@ -6,8 +6,9 @@ fig3.png (packing fraction against time), fig4.png (<Z> against time), fig3.csv 
 (the curves, one row per run and sample) and fig3_4_settled.csv (per run: E, mu, the time
 reached, the end values of validation/dem_pour/analyse.py's settled(): the last 10% of the
 run, and phi and <Z> at the last time all four runs reached). It also prints, per material,
-how often during the settling the frictionless curve lies below the frictional one: the paper's sentence "both rho and <Z> were indeed consistently
-lower throughout the simulation for the frictionless particles".
+how often during the settling the frictionless curve lies below the frictional one: the
+paper's sentence "both rho and <Z> were indeed consistently lower throughout the simulation
+for the frictionless particles".
 Usage: fig3_4.py WORK OUT quick|full [PREFIX]   (the runs are WORK/PREFIX<run>)
 """
 import os
