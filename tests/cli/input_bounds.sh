@@ -14,9 +14,18 @@ fail=0
 limit_s="${INPUT_BOUNDS_TIMEOUT:-60}"  # per case; a case that hangs fails after it
 # run_case NAME WANT_RC PATTERN [ULIMIT_KB] -- ARGS...: runs with a time limit (and an
 # address-space limit when given), wants exit code WANT_RC and PATTERN in stdout+stderr.
+# AddressSanitizer reserves ~16 TB of shadow address space at start-up, which no ulimit -v
+# that makes the memory estimate bite allows: under ASan (scripts/test --sanitize) the
+# address-space cases are skipped, and said so; the normal build runs them.
+asan=0
+if nm "$bin" 2>/dev/null | grep ' __asan_init$' > /dev/null; then asan=1; fi  # no -q: pipefail
 run_case() {
   local name="$1" want="$2" pattern="$3" limit="$4"; shift 5
   local out rc
+  if [ -n "$limit" ] && [ $asan -eq 1 ]; then
+    echo "skipped under AddressSanitizer (no address-space limit possible): $name"
+    return
+  fi
   if [ -n "$limit" ]; then
     out="$( (ulimit -v "$limit"; timeout "$limit_s" "$bin" "$@") 2>&1)"; rc=$?
   else
