@@ -17,18 +17,10 @@ if [[ ! -x "$mesopart" ]]; then
   echo "run.sh: no mesopart binary at $mesopart (build it, or set MESOPART=...)" >&2
   exit 2
 fi
-# The hard-cube edge with each soft cube's second virial coefficient (the soft pair of
-# make_inputs.py: sigma = 2 r_c, cut-off 1.5 sigma, kT = eps).
-edges=""
-for n in 2 3 4 5; do
-  sigma=$(/usr/bin/python3 -c "import math; n=$n; print(2*((2*(n-1))**3+4*math.pi/3*(3*n*n-3*n+1))**(-1/3))")
-  e=$("$mesopart" shape cube --n "$n" --second-virial --samples 400000 \
-        --cutoff "$(/usr/bin/python3 -c "print(1.5*$sigma)")" | sed -n 's/.*hard cube of edge \([0-9.]*\).*/\1/p')
-  echo "run.sh: N = $n: B2-equivalent hard-cube edge $e"
-  edges="${edges:+$edges,}$e"
-done
+# make_inputs.py asks `mesopart shape cube --n N --second-virial` for the hard-cube edge with
+# each soft cube's second virial coefficient (the soft pair: sigma = 2 r_c, cut-off 1.5 sigma).
 /usr/bin/python3 "$here/make_inputs.py" "$work/inputs" --phi "${PHI:-0.30}" \
-  --time "${TIME:-40}" --equilibrate "${EQUILIBRATE:-10}" --b2-edges "$edges"
+  --time "${TIME:-40}" --equilibrate "${EQUILIBRATE:-10}" --b2-from "$mesopart"
 run() { "$mesopart" run "$work/inputs/$1.toml" --threads 1 --output-dir "$work/$1" --quiet; }
 run soft_n5 & run hard & wait
 run soft_n4 & run soft_n3 & wait

@@ -1,0 +1,46 @@
+#!/usr/bin/env bash
+# The seed paper's Fig. 7: relative mobility D(N) / D(hard cubes) of cubes of N^3 fused soft
+# spheres (N = 2..5; r^-25 repulsion, Berendsen kT = 1, tau = 5, dt = 0.001) against hard
+# polyhedral cubes (event-driven, exact), at packing fraction 0.30, for two sizes of the hard
+# cubes: the nominal edge a = 1 (the paper's comparison) and the edge with each N's second
+# virial coefficient, at the same number density (validation/compare_shapes/README.md).
+# Runs validation/compare_shapes/make_inputs.py's systems (hard, hard_b2_nN, soft_nN) for
+# several seeds with a saved trajectory; fig7.py takes the centre-of-mass MSD over every time
+# origin (cubes_msd.py), D from its slope over a fixed lag window, the error from the scatter
+# over seeds checked against blocks within the runs, and writes OUT/fig7.png and OUT/fig7.csv.
+#
+# Usage: validation/paper/fig7.sh --quick|--full OUT
+#   environment: MESOPART (build/bin/mesopart), WORK (out/paper/fig7), THREADS (1); and, to
+#   run another size than the mode's, COUNT, SEEDS (comma list), NS, EQUILIBRATE, TIME,
+#   TRAJECTORY (time between frames), FIT_START, FIT_END, BLOCKS, B2_SAMPLES, TARGET (the
+#   relative error of each ratio that --full requires; the analysis exits 1 above it).
+#   Runs already finished in WORK with the same input are reused (fig6.sh shares them);
+#   RUNS=no runs nothing and analyses the runs that finished (a full mode cut short).
+# Cost (one core of the 2-core build machine, under the load of other jobs):
+#   --quick: 64 cubes, N = 2 and 3 only, 2 seeds, t = 2 + 8: about 30 s. A toy: its error
+#            bars are ~10% and its ratios say nothing about the paper.
+#   --full:  512 cubes (the paper's), N = 2..5, 4 seeds of t = 10 + 100, frames every 1:
+#            per seed ~1.9 h for N = 5, 0.6 h for N = 4, 0.25 h for N = 3, 0.1 h for N = 2,
+#            0.2 h for each of the five hard-cube systems: ~17 core-hours in all.
+#            docs/paper/fig7.md gives the measured cost and the error it reaches.
+set -euo pipefail
+source "$(dirname "${BASH_SOURCE[0]}")/cubes_lib.sh"
+cubes_args fig7 "$@"
+if [[ "$mode" == quick ]]; then
+  : "${COUNT:=64}" "${SEEDS:=1,2}" "${NS:=2,3}" "${EQUILIBRATE:=1}" "${TIME:=4}"
+  : "${TRAJECTORY:=0.5}" "${FIT_START:=0.5}" "${FIT_END:=1.5}" "${BLOCKS:=2}" "${B2_SAMPLES:=50000}"
+  : "${TARGET:=1}"
+else
+  : "${COUNT:=512}" "${SEEDS:=1,2,3,4}" "${NS:=2,3,4,5}" "${EQUILIBRATE:=10}" "${TIME:=100}"
+  : "${TRAJECTORY:=1}" "${FIT_START:=3}" "${FIT_END:=12}" "${BLOCKS:=4}" "${B2_SAMPLES:=400000}"
+  : "${TARGET:=0.03}"
+fi
+names="hard"
+for n in ${NS//,/ }; do names="$names,hard_b2_n$n"; done
+for n in ${NS//,/ }; do names="$names,soft_n$n"; done
+if [[ "${RUNS:-yes}" != no ]]; then
+  cubes_run "$SEEDS" "$names" "$NS" "$COUNT" "$EQUILIBRATE" "$TIME" "$TRAJECTORY" "$B2_SAMPLES"
+fi
+/usr/bin/python3 "$repo/validation/paper/fig7.py" "$work" "$out" --mode "$mode" \
+  --seeds "$SEEDS" --ns "$NS" --t-start "$EQUILIBRATE" --fit-start "$FIT_START" \
+  --fit-end "$FIT_END" --blocks "$BLOCKS" --target "$TARGET"
