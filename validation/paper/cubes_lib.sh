@@ -51,7 +51,8 @@ EOF
   local edges
   edges="$(sed -n 2p "$edges_file")"
   echo "cubes: B2-equivalent hard-cube edges for N = $ns: $edges"
-  local seed name dir input start
+  local seed name dir input
+  local TIMEFORMAT="%R %U %S"
   for seed in ${seeds//,/ }; do
     /usr/bin/python3 "$repo/validation/compare_shapes/make_inputs.py" "$work/seed$seed/inputs" \
       --count "$count" --seed "$seed" --ns "$ns" --only "$names" --equilibrate "$eq" \
@@ -64,10 +65,12 @@ EOF
         continue
       fi
       rm -rf "$dir"
-      start=$SECONDS
-      "$mesopart" run "$input" --threads "$threads" --output-dir "$dir" --quiet
+      mkdir -p "$dir"
+      # cost.txt: wall, user and system seconds of the run (user = its cost on one core).
+      { time "$mesopart" run "$input" --threads "$threads" --output-dir "$dir" --quiet 2>&3 ; } \
+        3>&2 2> "$dir/cost.txt"
       cp "$input" "$dir/done"
-      echo "cubes: seed $seed $name: $((SECONDS - start)) s"
+      echo "cubes: seed $seed $name: $(cat "$dir/cost.txt") (wall, user, system s)"
     done
   done
 }

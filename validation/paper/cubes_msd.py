@@ -118,6 +118,24 @@ def check_single_origin(times, com, msd_csv):
     return matched
 
 
+def check_all_origins(mesopart, trajectory, times, com, max_lag, scratch):
+    """For a trajectory of one line per body (hard cubes): compares msd_all_origins with the
+    engine's own all-origin MSD (`mesopart analyze msd --origins all`, C++ MsdAccumulator) up
+    to max_lag; raises SystemExit past a relative difference of 1e-6."""
+    import subprocess
+    subprocess.run([mesopart, "analyze", "msd", trajectory, "-o", scratch, "--origins", "all"],
+                   check=True, capture_output=True)
+    with open(scratch) as f:
+        head = f.readline().strip().split(",")
+        table = np.loadtxt(f, delimiter=",", ndmin=2)
+    lags, mine = msd_all_origins(times, com, max_lag)
+    ref = table[: len(mine), head.index("msd")]
+    worst = np.max(np.abs(mine[1:] - ref[1:]) / ref[1:])
+    if len(ref) != len(mine) or worst > 1e-6:
+        raise SystemExit(f"{trajectory}: the all-origin MSD differs from mesopart analyze msd's "
+                         f"(worst relative difference {worst:.3g})")
+
+
 def diffusion(times, com, fit_start, fit_end):
     """D = slope / 6 of the all-origin MSD over lags [fit_start, fit_end]."""
     lags, msd = msd_all_origins(times, com, fit_end)

@@ -5,6 +5,7 @@ against hard cubes of equal second virial coefficient.
 
 Usage: fig7.py WORK OUT [--mode quick|full] [--seeds 1,2] [--ns 2,3,4,5] [--t-start 10]
                         [--fit-start 3] [--fit-end 12] [--blocks 4] [--target 0.03]
+                        [--mesopart BINARY]
 
 Per run (WORK/seed<S>/<name>/trajectory.xyz): D = slope / 6 of the all-origin centre-of-mass
 MSD over lags [fit-start, fit-end] (cubes_msd.py), for the whole run after t-start and for
@@ -15,8 +16,9 @@ more, if shorter, samples; both are printed and written. Ratios carry both error
 quadrature (the hard-cube D of the nominal edge is shared by the four N: their errors are
 correlated). Writes OUT/fig7.png, OUT/fig7.csv (ratios), OUT/fig7_diffusion.csv (D per system
 and seed), OUT/fig7_msd.png + OUT/fig7_msd.csv (MSD / 6t against lag, the fit window marked).
-Every run's trajectory centres are checked against its own one-origin MSD file (exit 1 on a
-mismatch, in both modes). In --full it exits 1 when a ratio's relative error is above
+Every run's trajectory centres are checked against its own one-origin MSD file, and (with
+--mesopart) each hard-cube run's all-origin MSD against `mesopart analyze msd --origins all`
+(exit 1 on a mismatch, in both modes). In --full it exits 1 when a ratio's relative error is above
 --target.
 """
 import argparse
@@ -32,10 +34,11 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from cubes_msd import block_diffusion, centres, check_single_origin, msd_all_origins  # noqa: E402
+from cubes_msd import (block_diffusion, centres, check_all_origins,  # noqa: E402
+                       check_single_origin, msd_all_origins)
 
 
-def run_diffusion(folder, t_start, lo, hi, blocks):
+def run_diffusion(folder, t_start, lo, hi, blocks, mesopart):
     """D of the whole run, of its blocks, and the all-origin MSD up to 2 hi; cached in the
     run's folder (reading a fused-sphere trajectory takes seconds to a minute). The centres are
     first checked against the run's own one-origin MSD (check_single_origin)."""
@@ -50,6 +53,9 @@ def run_diffusion(folder, t_start, lo, hi, blocks):
     t, com = centres(traj, t_start)
     own = os.path.join(folder, "msd.csv")
     check_single_origin(t, com, own if os.path.exists(own) else os.path.join(folder, "body_msd.csv"))
+    if os.path.exists(own) and mesopart:  # hard cubes: one line per cube, the engine's MSD too
+        check_all_origins(mesopart, traj, t, com, 2 * hi,
+                          os.path.join(folder, "msd_all_origins.csv"))
     lags, msd = msd_all_origins(t, com, 2 * hi)
     window = (lags >= lo - 1e-9) & (lags <= hi + 1e-9)
     if window.sum() < 3:
@@ -68,7 +74,8 @@ def system_diffusion(work, name, seeds, a):
     for s in seeds:
         folder = os.path.join(work, f"seed{s}", name)
         if os.path.exists(os.path.join(folder, "done")):
-            per_seed[s] = run_diffusion(folder, a.t_start, a.fit_start, a.fit_end, a.blocks)
+            per_seed[s] = run_diffusion(folder, a.t_start, a.fit_start, a.fit_end, a.blocks,
+                                        a.mesopart)
     if not per_seed:
         return None
     ds = np.array([r["D"] for r in per_seed.values()])
@@ -77,8 +84,16 @@ def system_diffusion(work, name, seeds, a):
     se_block = bl.std(ddof=1) / math.sqrt(len(bl)) if len(bl) > 1 else float("nan")
     error = np.nanmax([se_seed, se_block])
     msd = np.mean([r["msd"] for r in per_seed.values()], axis=0)
+    # cubes_lib.sh's cost.txt: wall, user, system seconds; user is the one-core cost.
+    costs = []
+    for s in per_seed:
+        path = os.path.join(work, f"seed{s}", name, "cost.txt")
+        if os.path.exists(path):
+            with open(path) as f:
+                costs.append(float(f.read().split()[1]))
     return {"name": name, "D": ds.mean(), "error": error, "se_seed": se_seed,
-            "se_block": se_block, "seeds": per_seed, "lags": np.array(
+            "se_block": se_block, "seeds": per_seed,
+            "cpu": np.mean(costs) if costs else float("nan"), "lags": np.array(
                 next(iter(per_seed.values()))["lags"]), "msd": msd}
 
 
@@ -99,6 +114,7 @@ def main():
     p.add_argument("--fit-end", type=float, default=12.0)
     p.add_argument("--blocks", type=int, default=4)
     p.add_argument("--target", type=float, default=0.03)
+    p.add_argument("--mesopart", default="", help="binary for the all-origin MSD cross-check")
     a = p.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
     ns = [int(n) for n in a.ns.split(",")]
@@ -115,12 +131,12 @@ def main():
 
     with open(os.path.join(a.out, "fig7_diffusion.csv"), "w") as f:
         f.write("system,D,standard_error,se_over_seeds,se_over_blocks,seeds,blocks_per_seed,"
-                "bodies,recorded_time,D_per_seed\n")
+                "bodies,recorded_time,cpu_s_per_run,D_per_seed\n")
         for name, s in systems.items():
             first = next(iter(s["seeds"].values()))
             f.write(f"{name},{s['D']:.6g},{s['error']:.3g},{s['se_seed']:.3g},"
                     f"{s['se_block']:.3g},{len(s['seeds'])},{a.blocks},{first['bodies']},"
-                    f"{first['span']:.6g},"
+                    f"{first['span']:.6g},{s['cpu']:.4g},"
                     + " ".join(f"{r['D']:.5g}" for r in s["seeds"].values()) + "\n")
             print(f"{name:12s} D = {s['D']:.5f} +- {s['error']:.5f} ({100 * s['error'] / s['D']:.1f}%;"
                   f" seeds {s['se_seed']:.5f}, blocks {s['se_block']:.5f}; "

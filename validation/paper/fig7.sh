@@ -43,4 +43,4 @@ if [[ "${RUNS:-yes}" != no ]]; then
 fi
 /usr/bin/python3 "$repo/validation/paper/fig7.py" "$work" "$out" --mode "$mode" \
   --seeds "$SEEDS" --ns "$NS" --t-start "$EQUILIBRATE" --fit-start "$FIT_START" \
-  --fit-end "$FIT_END" --blocks "$BLOCKS" --target "$TARGET"
+  --fit-end "$FIT_END" --blocks "$BLOCKS" --target "$TARGET" --mesopart "$mesopart"
