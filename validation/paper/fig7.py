@@ -5,7 +5,7 @@ against hard cubes of equal second virial coefficient.
 
 Usage: fig7.py WORK OUT [--mode quick|full] [--seeds 1,2] [--ns 2,3,4,5] [--t-start 10]
                         [--fit-start 3] [--fit-end 12] [--blocks 4] [--target 0.03]
-                        [--mesopart BINARY]
+                        [--mesopart BINARY] [--check-window LO,HI]
 
 Per run (WORK/seed<S>/<name>/trajectory.xyz): D = slope / 6 of the all-origin centre-of-mass
 MSD over lags [fit-start, fit-end] (cubes_msd.py), for the whole run after t-start and for
@@ -97,6 +97,19 @@ def system_diffusion(work, name, seeds, a):
                 next(iter(per_seed.values()))["lags"]), "msd": msd}
 
 
+def window_diffusion(system, lo, hi):
+    """Seed mean of D fitted over another lag window [lo, hi] (within 2 fit-end): a check of
+    how much D depends on the window."""
+    ds = []
+    for r in system["seeds"].values():
+        lags, msd = np.array(r["lags"]), np.array(r["msd"])
+        w = (lags >= lo - 1e-9) & (lags <= hi + 1e-9)
+        if w.sum() < 3:
+            return float("nan")
+        ds.append(np.polyfit(lags[w], msd[w], 1)[0] / 6.0)
+    return float(np.mean(ds))
+
+
 def ratio(num, den):
     r = num["D"] / den["D"]
     return r, r * math.hypot(num["error"] / num["D"], den["error"] / den["D"])
@@ -115,6 +128,7 @@ def main():
     p.add_argument("--blocks", type=int, default=4)
     p.add_argument("--target", type=float, default=0.03)
     p.add_argument("--mesopart", default="", help="binary for the all-origin MSD cross-check")
+    p.add_argument("--check-window", default="", help="LO,HI: ratios also from this lag window")
     a = p.parse_args()
     seeds = [int(s) for s in a.seeds.split(",")]
     ns = [int(n) for n in a.ns.split(",")]
@@ -143,6 +157,7 @@ def main():
                   f"{len(s['seeds'])} seeds: "
                   + ", ".join(f"{r['D']:.4f}" for r in s["seeds"].values()) + ")")
 
+    alt = [float(x) for x in a.check_window.split(",")] if a.check_window else None
     rows = []  # (n, mapping, ratio, error)
     for n in ns:
         soft = systems.get(f"soft_n{n}")
@@ -153,11 +168,17 @@ def main():
             rows.append((n, "equal B2", *ratio(soft, systems[f"hard_b2_n{n}"])))
     with open(os.path.join(a.out, "fig7.csv"), "w") as f:
         f.write("N,hard_cubes,relative_mobility,standard_error,relative_error,seeds_soft,"
-                "seeds_hard\n")
+                "seeds_hard,relative_mobility_check_window\n")
         for n, mapping, r, e in rows:
             ref = "hard" if mapping == "nominal edge" else f"hard_b2_n{n}"
+            other = (window_diffusion(systems[f"soft_n{n}"], *alt)
+                     / window_diffusion(systems[ref], *alt) if alt else float("nan"))
             f.write(f"{n},{mapping},{r:.5g},{e:.3g},{e / r:.3g},"
-                    f"{len(systems[f'soft_n{n}']['seeds'])},{len(systems[ref]['seeds'])}\n")
+                    f"{len(systems[f'soft_n{n}']['seeds'])},{len(systems[ref]['seeds'])},"
+                    f"{other:.5g}\n")
+            if alt:
+                print(f"N = {n}, {mapping}: ratio {r:.4f} over lags [{a.fit_start:g}, "
+                      f"{a.fit_end:g}], {other:.4f} over [{alt[0]:g}, {alt[1]:g}]")
 
     fig, ax = plt.subplots(figsize=(5.5, 4.2))
     for mapping, marker, shift in (("nominal edge", "o", -0.04), ("equal B2", "s", 0.04)):

@@ -13,7 +13,8 @@
 #   environment: MESOPART (build/bin/mesopart), WORK (out/paper/fig7), THREADS (1); and, to
 #   run another size than the mode's, COUNT, SEEDS (comma list), NS, EQUILIBRATE, TIME,
 #   TRAJECTORY (time between frames), FIT_START, FIT_END, BLOCKS, B2_SAMPLES, TARGET (the
-#   relative error of each ratio that --full requires; the analysis exits 1 above it).
+#   relative error of each ratio that --full requires; the analysis exits 1 above it),
+#   CHECK_WINDOW (LO,HI: the ratios also from this lag window, a check of the fit window).
 #   Runs already finished in WORK with the same input are reused (fig6.sh shares them);
 #   RUNS=no runs nothing and analyses the runs that finished (a full mode cut short).
 # Cost (one core of the 2-core build machine, under the load of other jobs):
@@ -29,11 +30,11 @@ cubes_args fig7 "$@"
 if [[ "$mode" == quick ]]; then
   : "${COUNT:=64}" "${SEEDS:=1,2}" "${NS:=2,3}" "${EQUILIBRATE:=1}" "${TIME:=4}"
   : "${TRAJECTORY:=0.5}" "${FIT_START:=0.5}" "${FIT_END:=1.5}" "${BLOCKS:=2}" "${B2_SAMPLES:=50000}"
-  : "${TARGET:=1}"
+  : "${TARGET:=1}" "${CHECK_WINDOW:=1,3}"
 else
   : "${COUNT:=512}" "${SEEDS:=1,2,3,4}" "${NS:=2,3,4,5}" "${EQUILIBRATE:=10}" "${TIME:=100}"
   : "${TRAJECTORY:=1}" "${FIT_START:=3}" "${FIT_END:=12}" "${BLOCKS:=4}" "${B2_SAMPLES:=400000}"
-  : "${TARGET:=0.03}"
+  : "${TARGET:=0.03}" "${CHECK_WINDOW:=6,24}"
 fi
 names="hard"
 for n in ${NS//,/ }; do names="$names,hard_b2_n$n"; done
@@ -43,4 +44,5 @@ if [[ "${RUNS:-yes}" != no ]]; then
 fi
 /usr/bin/python3 "$repo/validation/paper/fig7.py" "$work" "$out" --mode "$mode" \
   --seeds "$SEEDS" --ns "$NS" --t-start "$EQUILIBRATE" --fit-start "$FIT_START" \
-  --fit-end "$FIT_END" --blocks "$BLOCKS" --target "$TARGET" --mesopart "$mesopart"
+  --fit-end "$FIT_END" --blocks "$BLOCKS" --target "$TARGET" --mesopart "$mesopart" \
+  --check-window "$CHECK_WINDOW"
