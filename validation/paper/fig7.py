@@ -10,9 +10,10 @@ Usage: fig7.py WORK OUT [--mode quick|full] [--seeds 1,2] [--ns 2,3,4,5] [--t-st
 Per run (WORK/seed<S>/<name>/trajectory.xyz): D = slope / 6 of the all-origin centre-of-mass
 MSD over lags [fit-start, fit-end] (cubes_msd.py), for the whole run after t-start and for
 `blocks` disjoint stretches of it. Per system: D is the mean over seeds; its standard error is
-the larger of (a) the seeds' standard deviation / sqrt(seeds) and (b) the blocks' standard
+the largest of (a) the seeds' standard deviation / sqrt(seeds), (b) the blocks' standard
 deviation / sqrt(all blocks) -- (a) is the honest one (independent runs), (b) checks it with
-more, if shorter, samples; both are printed and written. Ratios carry both errors in
+more, if shorter, samples -- and (a) and (b) with the relative scatter pooled over all systems
+(pool_errors: two seeds alone give one degree of freedom); all four are printed and written. Ratios carry both errors in
 quadrature (the hard-cube D of the nominal edge is shared by the four N: their errors are
 correlated). Writes OUT/fig7.png, OUT/fig7.csv (ratios), OUT/fig7_diffusion.csv (D per system
 and seed), OUT/fig7_msd.png + OUT/fig7_msd.csv (MSD / 6t against lag, the fit window marked).
@@ -97,6 +98,31 @@ def system_diffusion(work, name, seeds, a):
                 next(iter(per_seed.values()))["lags"]), "msd": msd}
 
 
+def pool_errors(systems, blocks):
+    """A system's own error rests on few samples (two seeds: one degree of freedom), and an
+    error that came out small by chance would pass for a precise D. The relative scatter of
+    one run's D about its system's mean is about the same in every system (same number of
+    cubes and run length, similar dynamics), so it is pooled over all systems (their degrees
+    of freedom add up), for seeds and for blocks alike, and each system's error is the
+    largest of its own two and the two pooled ones scaled to its number of seeds / blocks."""
+    def pooled(groups):
+        num = sum(float(np.sum((np.asarray(g) / np.mean(g) - 1) ** 2)) for g in groups if len(g) > 1)
+        dof = sum(len(g) - 1 for g in groups if len(g) > 1)
+        return (math.sqrt(num / dof), dof) if dof else (float("nan"), 0)
+    run_rel, run_dof = pooled([[r["D"] for r in s["seeds"].values()] for s in systems.values()])
+    block_rel, block_dof = pooled([[b for r in s["seeds"].values() for b in r["blocks"]]
+                                   for s in systems.values()])
+    for s in systems.values():
+        n = len(s["seeds"])
+        s["pooled_seed"] = run_rel * s["D"] / math.sqrt(n)
+        s["pooled_block"] = block_rel * s["D"] / math.sqrt(n * blocks)
+        s["error"] = float(np.nanmax([s["se_seed"], s["se_block"], s["pooled_seed"],
+                                      s["pooled_block"]]))
+    print(f"pooled relative scatter of one run's D: {100 * run_rel:.1f}% ({run_dof} degrees of "
+          f"freedom); of one block's: {100 * block_rel:.1f}% ({block_dof})")
+    return run_rel, run_dof, block_rel, block_dof
+
+
 def window_diffusion(system, lo, hi):
     """Seed mean of D fitted over another lag window [lo, hi] (within 2 fit-end): a check of
     how much D depends on the window."""
@@ -142,18 +168,22 @@ def main():
             systems[name] = s
     if "hard" not in systems:
         raise SystemExit(f"fig7.py: no finished hard-cube run in {a.work}")
+    pool_errors(systems, a.blocks)
 
     with open(os.path.join(a.out, "fig7_diffusion.csv"), "w") as f:
-        f.write("system,D,standard_error,se_over_seeds,se_over_blocks,seeds,blocks_per_seed,"
-                "bodies,recorded_time,cpu_s_per_run,D_per_seed\n")
+        f.write("system,D,standard_error,se_over_seeds,se_over_blocks,se_pooled_seeds,"
+                "se_pooled_blocks,seeds,blocks_per_seed,bodies,recorded_time,cpu_s_per_run,"
+                "D_per_seed\n")
         for name, s in systems.items():
             first = next(iter(s["seeds"].values()))
             f.write(f"{name},{s['D']:.6g},{s['error']:.3g},{s['se_seed']:.3g},"
-                    f"{s['se_block']:.3g},{len(s['seeds'])},{a.blocks},{first['bodies']},"
+                    f"{s['se_block']:.3g},{s['pooled_seed']:.3g},{s['pooled_block']:.3g},"
+                    f"{len(s['seeds'])},{a.blocks},{first['bodies']},"
                     f"{first['span']:.6g},{s['cpu']:.4g},"
                     + " ".join(f"{r['D']:.5g}" for r in s["seeds"].values()) + "\n")
             print(f"{name:12s} D = {s['D']:.5f} +- {s['error']:.5f} ({100 * s['error'] / s['D']:.1f}%;"
-                  f" seeds {s['se_seed']:.5f}, blocks {s['se_block']:.5f}; "
+                  f" seeds {s['se_seed']:.5f}, blocks {s['se_block']:.5f}, pooled "
+                  f"{s['pooled_seed']:.5f} / {s['pooled_block']:.5f}; "
                   f"{len(s['seeds'])} seeds: "
                   + ", ".join(f"{r['D']:.4f}" for r in s["seeds"].values()) + ")")
 
