@@ -14,10 +14,11 @@
 #   SEEDS, EQUILIBRATE, TIME to run another size; RUNS=no analyses the finished runs only.
 #   The full mode's runs are fig7.sh --full's (same inputs, trajectory included): give both
 #   the same WORK and they are run once.
-# Cost (one core of the 2-core build machine, under the load of other jobs):
-#   --quick: 64 cubes, 2 seeds, t = 1 + 4: about 15 s; a toy.
-#   --full:  512 cubes (the paper's), 4 seeds of t = 10 + 100: ~3 core-hours on its own,
-#            nothing more after fig7.sh --full in the same WORK.
+# Cost (user CPU seconds on one core of the 2-core build machine, under the load of others):
+#   --quick: 64 cubes, 2 seeds, t = 1 + 4: ~15 s of runs and ~2 s of analysis; a toy.
+#   --full:  512 cubes (the paper's), 4 seeds of t = 10 + 100: ~1.2 core-hours on its own
+#            (hard 0.07 h, N = 3 0.13 h, B2 hard cubes 0.08 h per seed), nothing more after
+#            fig7.sh --full in the same WORK.
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/cubes_lib.sh"
 cubes_args fig6 "$@"

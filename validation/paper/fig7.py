@@ -222,8 +222,9 @@ def main():
     first = next(iter(systems["hard"]["seeds"].values()))
     ax.set_xlabel("spheres per cube edge N")
     ax.set_ylabel("D(N) / D(hard cubes)")
-    ax.set_title(f"relative mobility, {first['bodies']} cubes, phi = 0.30"
-                 + (" (quick toy)" if a.mode == "quick" else ""), fontsize=10)
+    ax.set_title(f"relative mobility, {first['bodies']} cubes, phi = 0.30, t = {first['span']:g};"
+                 " bars: 1 standard error" + (" (quick toy)" if a.mode == "quick" else ""),
+                 fontsize=9)
     ax.set_xticks(ns)
     ax.legend(fontsize=8)
     fig.tight_layout()

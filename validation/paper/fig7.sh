@@ -17,13 +17,15 @@
 #   CHECK_WINDOW (LO,HI: the ratios also from this lag window, a check of the fit window).
 #   Runs already finished in WORK with the same input are reused (fig6.sh shares them);
 #   RUNS=no runs nothing and analyses the runs that finished (a full mode cut short).
-# Cost (one core of the 2-core build machine, under the load of other jobs):
-#   --quick: 64 cubes, N = 2 and 3 only, 2 seeds, t = 2 + 8: about 30 s. A toy: its error
-#            bars are ~10% and its ratios say nothing about the paper.
-#   --full:  512 cubes (the paper's), N = 2..5, 4 seeds of t = 10 + 100, frames every 1:
-#            per seed ~1.9 h for N = 5, 0.6 h for N = 4, 0.25 h for N = 3, 0.1 h for N = 2,
-#            0.2 h for each of the five hard-cube systems: ~17 core-hours in all.
-#            docs/paper/fig7.md gives the measured cost and the error it reaches.
+# Cost (user CPU seconds on one core of the 2-core build machine, under the load of others):
+#   --quick: 64 cubes, N = 2 and 3 only, 2 seeds, t = 1 + 4: ~20 s of runs (10 of them) and
+#            ~3 s of analysis; ~9 s when fig6.sh --quick ran first in the same WORK. A toy:
+#            its error bars are 6-20% and its ratios say nothing about the paper.
+#   --full:  512 cubes (the paper's), N = 2..5, 4 seeds of t = 10 + 100, frames every 1;
+#            per seed (measured at 216 cubes, t = 50, scaled by cubes x time): 0.77 h for
+#            N = 5, 0.34 h N = 4, 0.13 h N = 3, 0.05 h N = 2, 0.07-0.08 h for each of the
+#            five hard-cube systems: ~6.8 core-hours in all, sized for 3% on each ratio
+#            (docs/paper/fig7.md: how, and what an intermediate size reached).
 set -euo pipefail
 source "$(dirname "${BASH_SOURCE[0]}")/cubes_lib.sh"
 cubes_args fig7 "$@"
