@@ -49,6 +49,14 @@ owed_pngs() {
     *) echo "$1.png" ;;
   esac
 }
+# Figs. 6 and 7 measure the same cube runs (g(r) and the MSD of one trajectory): one scratch
+# directory, so the second reuses the first's runs, and fig7 starts after fig6 ends.
+work_of() {
+  case "$1" in
+    fig6|fig7) echo cubes ;;
+    *) echo "$1" ;;
+  esac
+}
 pipelines=()
 for f in "${figures[@]}"; do
   p="$(pipeline_of "$f")"
@@ -80,7 +88,7 @@ run_one() {
     echo "no pipeline $script" > "$work/$name.log"
     rc=127
   else
-    WORK="$work/$name" bash "$script" "--$mode" "$out" > "$work/$name.log" 2>&1 || rc=$?
+    WORK="$work/$(work_of "$name")" bash "$script" "--$mode" "$out" > "$work/$name.log" 2>&1 || rc=$?
   fi
   end=$(date +%s.%N)
   for png in $(owed_pngs "$name"); do
@@ -100,7 +108,9 @@ for name in "${pipelines[@]}"; do
   for png in $(owed_pngs "$name"); do rm -f "$out/$png"; done
   rm -f "$work/$name.row"
   while [ "$(jobs -rp | wc -l)" -ge "$jobs" ]; do wait -n || true; done
+  if [ "$name" = fig7 ] && [ -n "${fig6_pid:-}" ]; then wait "$fig6_pid" || true; fi
   run_one "$name" &
+  if [ "$name" = fig6 ]; then fig6_pid=$!; fi
 done
 wait
 
