@@ -26,6 +26,7 @@
 #include "mesopart/interactions/dpd_thermostat.hpp"
 #include "mesopart/interactions/registry.hpp"
 #include "mesopart/io/extxyz.hpp"
+#include "mesopart/io/lammps_data.hpp"
 #include "mesopart/io/toml_schema.hpp"
 #include "mesopart/particles/elements.hpp"
 #include "mesopart/particles/insertion.hpp"
@@ -424,6 +425,10 @@ void check_columns_used(const TomlTable& t, const std::string& path, const Frame
   }
 }
 
+Frame read_extxyz_start(const TomlTable& t, const fs::path& path);
+void apply_start_frame(const TomlTable& t, const BoxSpec& box_spec, const fs::path& path,
+                       Frame chosen, System& system);
+
 void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path& input_dir,
                     System& system) {
   const std::string file = t.required<std::string>("file");
@@ -431,10 +436,28 @@ void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path&
   if (!fs::exists(path))
     t.fail("file", fmt::format("cannot open particle file '{}'", path.string()),
            "relative paths are taken from the input file's directory");
-  const auto frame_index = t.optional<std::int64_t>("frame", 0);
   for (const char* key : {"count", "lattice", "number_density", "packing_fraction", "species",
                           "composition", "radius_distribution"})
     t.forbid(key, "source = \"file\" takes the particles from the file");
+  // LAMMPS data files by their usual names (data.*, *.data, *.lmp), extxyz otherwise.
+  const std::string name = path.filename().string();
+  const bool looks_lammps = name.rfind("data.", 0) == 0 || path.extension() == ".data" ||
+                            path.extension() == ".lmp";
+  const std::string format = t.optional_choice("format", looks_lammps ? "lammps_data" : "extxyz",
+                                               {"extxyz", "lammps_data"});
+  Frame chosen;
+  if (format == "lammps_data") {
+    t.forbid("frame", "a LAMMPS data file holds one configuration");
+    t.forbid("ignore_columns", "a LAMMPS data file's columns are fixed by its atom style");
+    chosen = read_lammps_data(path.string(), system.species);
+  } else {
+    chosen = read_extxyz_start(t, path);
+  }
+  apply_start_frame(t, box_spec, path, std::move(chosen), system);
+}
+
+Frame read_extxyz_start(const TomlTable& t, const fs::path& path) {
+  const auto frame_index = t.optional<std::int64_t>("frame", 0);
   const auto ignored = t.optional<std::vector<std::string>>("ignore_columns", {});
 
   ExtxyzReader reader(path.string());
@@ -461,6 +484,11 @@ void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path&
            "frame = 0 is the first frame, frame = -1 the last");
   Frame chosen = std::move(frames.front());
   check_columns_used(t, path.string(), chosen, ignored);
+  return chosen;
+}
+
+void apply_start_frame(const TomlTable& t, const BoxSpec& box_spec, const fs::path& path,
+                       Frame chosen, System& system) {
   if (box_spec.box) {
     chosen.box = *box_spec.box;
   } else if (box_spec.periodic_given) {
