@@ -26,6 +26,7 @@
 #include "mesopart/interactions/dpd_thermostat.hpp"
 #include "mesopart/interactions/registry.hpp"
 #include "mesopart/io/extxyz.hpp"
+#include "mesopart/io/dlpoly_config.hpp"
 #include "mesopart/io/lammps_data.hpp"
 #include "mesopart/io/toml_schema.hpp"
 #include "mesopart/particles/elements.hpp"
@@ -443,10 +444,23 @@ void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path&
   const std::string name = path.filename().string();
   const bool looks_lammps = name.rfind("data.", 0) == 0 || path.extension() == ".data" ||
                             path.extension() == ".lmp";
-  const std::string format = t.optional_choice("format", looks_lammps ? "lammps_data" : "extxyz",
-                                               {"extxyz", "lammps_data"});
+  // DL_POLY names its configurations CONFIG (input) and REVCON (the run's last frame).
+  const bool looks_dlpoly = name.rfind("CONFIG", 0) == 0 || name.rfind("REVCON", 0) == 0;
+  const std::string format = t.optional_choice(
+      "format", looks_lammps ? "lammps_data" : looks_dlpoly ? "dlpoly_config" : "extxyz",
+      {"extxyz", "lammps_data", "dlpoly_config"});
   Frame chosen;
-  if (format == "lammps_data") {
+  if (format == "dlpoly_config") {
+    t.forbid("frame", "a DL_POLY CONFIG holds one configuration");
+    t.forbid("ignore_columns", "a CONFIG's records are fixed by its levcfg");
+    bool has_cell = true;
+    chosen = read_dlpoly_config(path.string(), has_cell);
+    if (!has_cell && !box_spec.box)
+      t.fail("file",
+             fmt::format("'{}' has imcon = 0 (no periodic cell), so it gives no box",
+                         path.string()),
+             "give the box in [box] (lo and hi, or lengths)");
+  } else if (format == "lammps_data") {
     t.forbid("frame", "a LAMMPS data file holds one configuration");
     t.forbid("ignore_columns", "a LAMMPS data file's columns are fixed by its atom style");
     chosen = read_lammps_data(path.string(), system.species);
