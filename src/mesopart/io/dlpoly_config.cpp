@@ -2,12 +2,12 @@
 
 #include <cmath>
 #include <fstream>
-#include <sstream>
 #include <unordered_set>
 
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/io/text_fields.hpp"
 
 namespace mesopart {
 
@@ -26,8 +26,7 @@ class Reader {
     if (!std::getline(in_, line)) return false;
     ++line_;
     w.clear();
-    std::istringstream s(line);
-    for (std::string x; s >> x;) w.push_back(x);
+    for (std::string_view t : split_whitespace(line)) w.emplace_back(t);
     return true;
   }
   std::vector<std::string> need(const char* what) {
@@ -42,26 +41,14 @@ class Reader {
     throw Error(what, fmt::format("{}:{}", path_, line_), hint);
   }
   double number(const std::string& s, const char* what) {
-    std::size_t used = 0;
     double v = 0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || !std::isfinite(v))
+    if (!parse_double(s, v) || !std::isfinite(v))
       fail(fmt::format("'{}' is not a number ({})", s, what));
     return v;
   }
   long long integer(const std::string& s, const char* what) {
-    std::size_t used = 0;
     long long v = 0;
-    try {
-      v = std::stoll(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size()) fail(fmt::format("'{}' is not an integer ({})", s, what));
+    if (!parse_int(s, v)) fail(fmt::format("'{}' is not an integer ({})", s, what));
     return v;
   }
   Vec3 vec(const char* what) {

@@ -17,6 +17,7 @@
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/io/text_fields.hpp"
 #include "mesopart/particles/elements.hpp"
 
 namespace mesopart {
@@ -122,41 +123,10 @@ void write_extxyz_frame(std::ostream& out, const System& system, const ExtxyzCol
 
 namespace {
 
-bool is_space(char c) {
-  return std::isspace(static_cast<unsigned char>(c)) != 0;
-}
-
 std::string lower(std::string_view s) {
   std::string out(s);
   for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   return out;
-}
-
-std::vector<std::string_view> split_whitespace(std::string_view s) {
-  std::vector<std::string_view> tokens;
-  std::size_t k = 0;
-  while (k < s.size()) {
-    while (k < s.size() && is_space(s[k])) ++k;
-    const std::size_t start = k;
-    while (k < s.size() && !is_space(s[k])) ++k;
-    if (k > start) tokens.push_back(s.substr(start, k - start));
-  }
-  return tokens;
-}
-
-bool parse_double(std::string_view s, double& value) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  return ec == std::errc() && ptr == s.data() + s.size();
-}
-
-template <class Int>
-bool parse_int(std::string_view s, Int& value) {
-  if (!s.empty() && s.front() == '+') s.remove_prefix(1);
-  if (s.empty()) return false;
-  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
-  return ec == std::errc() && ptr == s.data() + s.size();
 }
 
 std::optional<bool> parse_logical(std::string_view s) {

@@ -4,12 +4,12 @@
 #include <fstream>
 #include <map>
 #include <numbers>
-#include <sstream>
 #include <unordered_map>
 
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/io/text_fields.hpp"
 
 namespace mesopart {
 
@@ -34,9 +34,8 @@ std::string trim(const std::string& s) {
 }
 
 std::vector<std::string> words(const std::string& s) {
-  std::istringstream in(s);
   std::vector<std::string> w;
-  for (std::string x; in >> x;) w.push_back(x);
+  for (std::string_view t : split_whitespace(s)) w.emplace_back(t);
   return w;
 }
 
@@ -71,26 +70,15 @@ class Parser {
     throw Error(what, where(line), hint);
   }
   double number(const std::string& s, std::size_t line, const char* what) const {
-    std::size_t used = 0;
     double v = 0;
-    try {
-      v = std::stod(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size() || !std::isfinite(v))
+    if (!parse_double(s, v) || !std::isfinite(v))
       fail(line, fmt::format("'{}' is not a number ({})", s, what), "check the line");
     return v;
   }
   std::int64_t integer(const std::string& s, std::size_t line, const char* what) const {
-    std::size_t used = 0;
     long long v = 0;
-    try {
-      v = std::stoll(s, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used != s.size()) fail(line, fmt::format("'{}' is not an integer ({})", s, what), "check the line");
+    if (!parse_int(s, v))
+      fail(line, fmt::format("'{}' is not an integer ({})", s, what), "check the line");
     return v;
   }
 
