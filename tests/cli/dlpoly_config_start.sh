@@ -122,7 +122,7 @@ bad() {  # bad NAME PATTERN < CONFIG content (not through a pipe: fail must stay
   fi
 }
 bad levcfg "CONFIG.levcfg:2: levcfg = 3" < <(sed '2s/.*/ 3 2 3/' CONFIG.dlp4)
-bad imcon "CONFIG.imcon:2: imcon = 6" < <(sed '2s/.*/ 2 6 3/' CONFIG.dlp4)
+bad imcon "CONFIG.imcon:2: imcon = 4" < <(sed '2s/.*/ 2 4 3/' CONFIG.dlp4)
 bad truncated "CONFIG.truncated:15: the file ends where a velocity" < <(head -15 CONFIG.dlp4)
 bad count "the header says 3 atoms, the file holds 2" < <(head -13 CONFIG.dlp4)
 bad tilted "CONFIG.tilted:4: the cell is not orthorhombic" < <(sed '4s/.*/ 0.5 8.0 0.0/' CONFIG.dlp4)

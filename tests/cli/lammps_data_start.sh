@@ -140,7 +140,7 @@ bad() {  # bad NAME PATTERN < data file content (not through a pipe: fail must s
   fi
 }
 bad truncated "data.truncated:10: .*Atoms.*ends at the end of the file after 1 of its 6" < <(head -12 data.sphere_start)
-bad style "data.style:10: atom style 'full'" < <(sed 's/Atoms # sphere/Atoms # full/' data.sphere_start)
+bad style "data.style:10: atom style 'ellipsoid'" < <(sed 's/Atoms # sphere/Atoms # ellipsoid/' data.sphere_start)
 bad bonds "data.bonds:5: the file has 3 bonds" < <(sed 's/^2 atom types/2 atom types\n3 bonds/' data.sphere_start)
 bad tilt "data.tilt:9: a triclinic" < <(sed 's/^0 3 zlo zhi/0 3 zlo zhi\n0.5 0 0 xy xz yz/' data.sphere_start)
 bad types "data.types:4: 3 atom types, but the input defines 2" < <(sed 's/^2 atom types/3 atom types/' data.sphere_start)

@@ -74,9 +74,9 @@ Frame read_dlpoly_config(const std::string& path, bool& has_cell) {
   const long long levcfg = r.integer(head[0], "levcfg");
   const long long imcon = r.integer(head[1], "imcon");
   if (levcfg < 0 || levcfg > 2) r.fail(fmt::format("levcfg = {}: it is 0, 1 or 2", levcfg));
-  if (imcon < 0 || imcon > 3)
-    r.fail(fmt::format("imcon = {}: mesopart reads 0 (no cell), 1 (cubic), 2 (orthorhombic) "
-                       "and 3 (parallelepiped, when it is orthorhombic)",
+  if (imcon < 0 || (imcon > 3 && imcon != 6))
+    r.fail(fmt::format("imcon = {}: mesopart reads 0 (no cell), 1 (cubic), 2 (orthorhombic), "
+                       "3 (parallelepiped, when it is orthorhombic) and 6 (x-y periodic slab)",
                        imcon),
            "mesopart boxes are orthorhombic and periodic or bounded per axis");
   const long long expected = head.size() >= 3 ? r.integer(head[2], "atom count") : -1;
@@ -97,7 +97,7 @@ Frame read_dlpoly_config(const std::string& path, bool& has_cell) {
       if (!(L[d] > 0)) r.fail("a cell vector's length must be > 0");
     }
     f.box = Box({-L[0] / 2, -L[1] / 2, -L[2] / 2}, {L[0] / 2, L[1] / 2, L[2] / 2},
-                {true, true, true});
+                {true, true, imcon != 6});
   }
   std::vector<std::string> w;
   std::unordered_set<std::int64_t> seen;

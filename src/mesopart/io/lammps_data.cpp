@@ -16,8 +16,29 @@ namespace mesopart {
 namespace {
 
 constexpr const char* kFix =
-    "mesopart reads LAMMPS data files of atom_style atomic or sphere (write_data, ASE, "
-    "MDAnalysis)";
+    "mesopart reads LAMMPS data files of atom_style atomic, sphere, charge, molecular or full "
+    "(write_data, ASE, MDAnalysis)";
+
+/// Where an atom style keeps what mesopart reads: the type, the first coordinate, the charge
+/// (-1: none) and the column count without image flags; `sphere`: diameter and density in
+/// columns 2 and 3. The molecule id of molecular and full (MDAnalysis writes these) is not read.
+struct AtomStyle {
+  std::string_view name;
+  std::size_t type, x;
+  int charge;
+  std::size_t base;
+  bool sphere;
+};
+constexpr AtomStyle kStyles[] = {
+    {"atomic", 1, 2, -1, 5, false},   {"sphere", 1, 4, -1, 7, true},
+    {"charge", 1, 3, 2, 6, false},    {"molecular", 2, 3, -1, 6, false},
+    {"full", 2, 4, 3, 7, false},
+};
+const AtomStyle* find_style(std::string_view name) {
+  for (const AtomStyle& s : kStyles)
+    if (s.name == name) return &s;
+  return nullptr;
+}
 
 /// The lines of the file, with comments ('#' onward) kept apart: the Atoms header's comment is
 /// the atom style.
@@ -41,7 +62,8 @@ std::vector<std::string> words(const std::string& s) {
 
 class Parser {
  public:
-  Parser(std::string path, const SpeciesTable& species) : path_(std::move(path)), species_(species) {}
+  Parser(std::string path, const SpeciesTable& species, std::string atom_style)
+      : path_(std::move(path)), species_(species), forced_style_(std::move(atom_style)) {}
 
   Frame read() {
     std::ifstream in(path_);
@@ -208,22 +230,35 @@ class Parser {
   }
 
   void atoms(const Line& h) {
-    style_ = words(h.comment).empty() ? "" : words(h.comment)[0];
-    if (!style_.empty() && style_ != "atomic" && style_ != "sphere")
-      fail(h.number, fmt::format("atom style '{}'", style_));
+    const std::string hint = words(h.comment).empty() ? "" : words(h.comment)[0];
+    if (!hint.empty() && !find_style(hint))
+      fail(h.number, fmt::format("atom style '{}'", hint));
     atoms_ = body(static_cast<std::size_t>(n_atoms_), h);
-    if (style_.empty() && !atoms_.empty()) {
-      // ASE writes no style hint: the column count tells atomic (5, 8) from sphere (7, 10).
-      const std::size_t n = words(atoms_[0]->text).size();
-      if (n == 5 || n == 8)
-        style_ = "atomic";
-      else if (n == 7 || n == 10)
-        style_ = "sphere";
-      else
-        fail(atoms_[0]->number,
-             fmt::format("{} columns and no '# style' after Atoms: not atomic (5 or 8) or "
-                         "sphere (7 or 10)",
-                         n));
+    if (!forced_style_.empty()) {
+      // [particles] atom_style: the user's word overrides the file's (a wrong hint, or none).
+      style_ = find_style(forced_style_);
+      return;
+    }
+    if (!hint.empty()) {
+      style_ = find_style(hint);
+      return;
+    }
+    if (atoms_.empty()) return;
+    // ASE writes no style hint for atomic, MDAnalysis none at all: the column count tells
+    // atomic (5, 8) and sphere (7, 10, what write_data hints anyway); 6 and 9 columns are
+    // charge or molecular, and 7 and 10 are full too, which only the user can tell apart.
+    const std::size_t n = words(atoms_[0]->text).size();
+    if (n == 5 || n == 8) {
+      style_ = find_style("atomic");
+    } else if (n == 7 || n == 10) {
+      style_ = find_style("sphere");
+    } else {
+      fail(atoms_[0]->number,
+           fmt::format("{} columns and no '# style' after Atoms: atomic has 5 or 8, charge and "
+                       "molecular 6 or 9, sphere and full 7 or 10",
+                       n),
+           "name the style: 'Atoms # molecular' in the file, or [particles] atom_style = "
+           "\"molecular\" (MDAnalysis writes molecular, or full when the atoms have charges)");
     }
   }
 
@@ -232,7 +267,8 @@ class Parser {
     Vec3 lo{lo_[0], lo_[1], lo_[2]}, hi{hi_[0], hi_[1], hi_[2]};
     f.box = Box(lo, hi, {true, true, true});
     f.where = path_;
-    const bool sphere = style_ == "sphere";
+    if (!style_) style_ = find_style("atomic");  // no atoms at all
+    const bool sphere = style_->sphere;
     const std::size_t n = atoms_.size();
     f.id.resize(n);
     f.species.resize(n);
@@ -246,29 +282,37 @@ class Parser {
       f.has_radius = true;
     }
     std::unordered_map<std::int64_t, std::size_t> index_of;
-    const std::size_t base = sphere ? 7 : 5;
+    const std::size_t base = style_->base;
     for (std::size_t i = 0; i < n; ++i) {
       const Line& l = *atoms_[i];
       const auto w = words(l.text);
       if (w.size() != base && w.size() != base + 3)
         fail(l.number, fmt::format("an Atoms line of style {} holds {} or {} values, this one {}",
-                                   style_, base, base + 3, w.size()));
+                                   style_->name, base, base + 3, w.size()),
+             w.size() == 7 || w.size() == 10 || w.size() == 6 || w.size() == 9
+                 ? "name the style: 'Atoms # full' (or another) in the file, or [particles] "
+                   "atom_style"
+                 : kFix);
       const std::int64_t id = integer(w[0], l.number, "atom id");
       if (id < 1) fail(l.number, fmt::format("atom id {} (LAMMPS ids start at 1)", id));
       if (!index_of.emplace(id, i).second) fail(l.number, fmt::format("atom id {} twice", id));
-      const std::int64_t type = integer(w[1], l.number, "atom type");
+      const std::int64_t type = integer(w[style_->type], l.number, "atom type");
       if (type < 1 || type > n_types_)
         fail(l.number, fmt::format("atom type {} outside 1..{}", type, n_types_));
       f.id[i] = id - 1;
       f.species[i] = species_[static_cast<int>(type - 1)].name;
-      std::size_t k = 2;
+      if (style_->charge >= 0 &&
+          number(w[static_cast<std::size_t>(style_->charge)], l.number, "charge") != 0.0)
+        fail(l.number, fmt::format("atom {} has charge {}: mesopart has no electrostatics",
+                                   id, w[static_cast<std::size_t>(style_->charge)]),
+             "set the charges to 0 in the file if they do not matter to this run");
+      const std::size_t k = style_->x;
       if (sphere) {
         const double d = number(w[2], l.number, "diameter");
         const double rho = number(w[3], l.number, "density");
         if (d < 0 || rho <= 0) fail(l.number, "a sphere's diameter must be >= 0, its density > 0");
         f.radius[i] = d / 2;
         f.mass[i] = d > 0 ? rho * std::numbers::pi * d * d * d / 6 : rho;
-        k = 4;
       } else if (f.has_mass) {
         const auto m = masses_.find(type);
         if (m == masses_.end()) fail(l.number, fmt::format("no mass for type {} in Masses", type));
@@ -294,7 +338,7 @@ class Parser {
         const std::size_t want = sphere ? 7 : 4;
         if (w.size() != want)
           fail(l->number, fmt::format("a Velocities line of style {} holds {} values, this one {}",
-                                      style_, want, w.size()));
+                                      style_->name, want, w.size()));
         const auto at = index_of.find(integer(w[0], l->number, "atom id"));
         if (at == index_of.end() || seen[at->second])
           fail(l->number, fmt::format("velocity of atom {}, which the Atoms section does not "
@@ -320,14 +364,20 @@ class Parser {
   double lo_[3] = {}, hi_[3] = {};
   bool box_given_[3] = {};
   std::map<std::int64_t, double> masses_;
-  std::string style_;
+  std::string forced_style_;
+  const AtomStyle* style_ = nullptr;
   std::vector<const Line*> atoms_, velocities_;
 };
 
 }  // namespace
 
-Frame read_lammps_data(const std::string& path, const SpeciesTable& species) {
-  return Parser(path, species).read();
+bool is_lammps_atom_style(const std::string& name) { return find_style(name) != nullptr; }
+
+Frame read_lammps_data(const std::string& path, const SpeciesTable& species,
+                       const std::string& atom_style) {
+  if (!atom_style.empty() && !find_style(atom_style))
+    throw Error(fmt::format("atom_style '{}' is not one mesopart reads", atom_style), path, kFix);
+  return Parser(path, species, atom_style).read();
 }
 
 }  // namespace mesopart

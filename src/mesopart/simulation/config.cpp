@@ -28,6 +28,7 @@
 #include "mesopart/io/extxyz.hpp"
 #include "mesopart/io/dlpoly_config.hpp"
 #include "mesopart/io/lammps_data.hpp"
+#include "mesopart/simulation/config_snapshot_outputs.hpp"
 #include "mesopart/io/toml_schema.hpp"
 #include "mesopart/particles/elements.hpp"
 #include "mesopart/particles/insertion.hpp"
@@ -463,7 +464,13 @@ void fill_from_file(const TomlTable& t, const BoxSpec& box_spec, const fs::path&
   } else if (format == "lammps_data") {
     t.forbid("frame", "a LAMMPS data file holds one configuration");
     t.forbid("ignore_columns", "a LAMMPS data file's columns are fixed by its atom style");
-    chosen = read_lammps_data(path.string(), system.species);
+    const std::string style = t.optional<std::string>("atom_style", "");
+    if (t.has("atom_style") && !is_lammps_atom_style(style))
+      t.fail("atom_style",
+             fmt::format("atom_style = \"{}\": mesopart reads atomic, sphere, charge, molecular "
+                         "and full",
+                         style));
+    chosen = read_lammps_data(path.string(), system.species, style);
   } else {
     chosen = read_extxyz_start(t, path);
   }
@@ -1018,9 +1025,12 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
 
   const TomlTable traj = t.table("trajectory");
   if (traj.present()) {
-    const std::string format = traj.optional_choice("format", "extxyz", {"extxyz", "lammps"});
+    const std::string format =
+        traj.optional_choice("format", "extxyz", {"extxyz", "lammps", "dlpoly_history"});
     const std::string file = traj.optional<std::string>(
-        "file", format == "extxyz" ? "trajectory.xyz" : "trajectory.lammpstrj");
+        "file", format == "extxyz"   ? "trajectory.xyz"
+                : format == "lammps" ? "trajectory.lammpstrj"
+                                     : "HISTORY");
     const auto every = traj.optional<std::uint64_t>("every", 1000);
     const std::string path = output_path(out.directory, file);
     if (every > 0) {
@@ -1029,9 +1039,21 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
         ExtxyzColumns columns = default_extxyz_columns(sim.system());
         columns.omega = rotating;
         sim.add_observer(std::make_unique<ExtxyzWriter>(path, every, append, std::move(columns)));
-      } else {
+      } else if (format == "lammps") {
         sim.add_observer(std::make_unique<LammpsDumpWriter>(path, every, append, rotating));
       }
+    }
+    if (format == "dlpoly_history") {
+      const auto keytrj = traj.optional<std::int64_t>("levcfg", 1);
+      if (keytrj < 0 || keytrj > 2)
+        traj.fail("levcfg", fmt::format("levcfg = {}: 0 (positions), 1 (and velocities) or 2 "
+                                        "(and forces)",
+                                        keytrj));
+      DlpolyNames names = read_dlpoly_names(traj, sim.system());
+      check_dlpoly_cell(traj, "format", sim.system());
+      if (every > 0)
+        sim.add_observer(std::make_unique<DlpolyHistoryWriter>(
+            path, every, append, sim.system(), std::move(names), static_cast<int>(keytrj)));
     }
     traj.finish();
   }
@@ -1070,6 +1092,7 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
   out.progress_every =
       progress.optional<std::uint64_t>("every", std::max<std::uint64_t>(1, steps / 100));
   progress.finish();
+  read_snapshot_outputs(t, out.directory, rotating, sim);
   read_granular_outputs(t, out.directory, append, granular, sim);
   t.finish();
   return out;

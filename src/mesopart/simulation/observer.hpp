@@ -27,6 +27,9 @@ class Observer {
   /// Called once before the first step of a run (or of a resumed run).
   virtual void begin(const Simulation&) {}
   virtual void observe(const Simulation& sim) = 0;
+  /// Called when the run ends normally, its steps done or stopped by a signal (not after an
+  /// error), before finish: for what is written of the last state only.
+  virtual void complete(const Simulation&) {}
   /// Called when the run ends (normally or by an error): flush and close.
   virtual void finish(const Simulation&) {}
   virtual void save_state(ByteWriter&) const {}

@@ -318,6 +318,7 @@ std::uint64_t Simulation::run(std::uint64_t steps, bool observe_start) {
         break;
       }
     }
+    for (const auto& o : observers_) o->complete(*this);
     for (const auto& o : observers_) o->finish(*this);
   } catch (const Error&) {
     for (const auto& o : observers_) o->finish(*this);

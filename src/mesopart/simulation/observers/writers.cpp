@@ -1,5 +1,7 @@
 #include "mesopart/simulation/observers/writers.hpp"
 
+#include <sstream>
+
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
@@ -52,6 +54,35 @@ LammpsDumpWriter::LammpsDumpWriter(std::string path, std::uint64_t every, bool a
 
 void LammpsDumpWriter::observe(const Simulation& sim) {
   write_lammps_dump_frame(*out_, sim.system(), omega_ || !sim.system().bodies.empty());
+}
+
+namespace {
+std::string history_header(const System& system, int keytrj) {
+  std::ostringstream head;
+  write_dlpoly_history_header(head, system, keytrj,
+                              fmt::format("mesopart HISTORY, {} particles", system.particles.n_local()));
+  return head.str();
+}
+}  // namespace
+
+DlpolyHistoryWriter::DlpolyHistoryWriter(std::string path, std::uint64_t every, bool append,
+                                         const System& system, DlpolyNames names, int keytrj)
+    : Observer(every),
+      out_(open_output(path, append, history_header(system, keytrj))),
+      names_(std::move(names)),
+      keytrj_(keytrj),
+      atoms_(system.particles.n_local()),
+      imcon_(dlpoly_imcon(system.box)) {}
+
+void DlpolyHistoryWriter::observe(const Simulation& sim) {
+  const System& system = sim.system();
+  if (system.particles.n_local() != atoms_ || dlpoly_imcon(system.box) != imcon_)
+    throw Error(fmt::format("HISTORY '{}' holds {} atoms in a cell of imcon {}; at step {} the "
+                            "run has {} in a cell of imcon {}",
+                            out_.path(), atoms_, imcon_, system.step, system.particles.n_local(),
+                            dlpoly_imcon(system.box)),
+                "DL_POLY HISTORY", "write an extxyz trajectory for a changing system");
+  write_dlpoly_history_frame(*out_, system, names_, keytrj_);
 }
 
 std::string CheckpointWriter::path_for(std::uint64_t step) const {

@@ -1,5 +1,5 @@
 // The writers a run schedules, each an Observer with its own `every`: thermo CSV, extended-XYZ
-// trajectory, LAMMPS text dump and binary checkpoint. File formats live in io/; these only
+// trajectory, LAMMPS text dump, DL_POLY HISTORY and binary checkpoint. File formats live in io/; these only
 // open files (io/output_file), decide when, and keep appending across a resume.
 #pragma once
 #include <fstream>
@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "mesopart/io/dlpoly_write.hpp"
 #include "mesopart/io/extxyz.hpp"
 #include "mesopart/io/output_file.hpp"
 #include "mesopart/simulation/observer.hpp"
@@ -66,6 +67,27 @@ class LammpsDumpWriter final : public Observer {
  private:
   OutputFile out_;
   bool omega_;
+};
+
+/// DL_POLY HISTORY (io/dlpoly_write): `keytrj` 0 positions, 1 and velocities, 2 and forces;
+/// `names` fixed when the run is built, as the extxyz columns are. The header is written when
+/// the file is created (the particle count and cell key of `system`); every frame must have
+/// that particle count and cell key (Error otherwise: HISTORY cannot change them).
+class DlpolyHistoryWriter final : public Observer {
+ public:
+  DlpolyHistoryWriter(std::string path, std::uint64_t every, bool append, const System& system,
+                      DlpolyNames names, int keytrj);
+  std::string name() const override { return "dlpoly_history"; }
+  void observe(const Simulation& sim) override;
+  void finish(const Simulation&) override { out_.flush(); }
+  std::vector<OutputFile*> appended_files() override { return {&out_}; }
+
+ private:
+  OutputFile out_;
+  DlpolyNames names_;
+  int keytrj_;
+  std::size_t atoms_;
+  int imcon_;
 };
 
 /// Writes the whole state atomically (temp file + rename) to `path`, replacing the last one;
