@@ -11,6 +11,7 @@ option(MESOPART_TESTS "Build the test suite" ON)
 option(MESOPART_BENCH "Build the benchmarks" ON)
 option(MESOPART_SANITIZE "Build with address and undefined-behaviour sanitizers" OFF)
 option(MESOPART_FUZZ "Build the libFuzzer targets of tests/fuzz (clang; with ASan + UBSan)" OFF)
+option(MESOPART_PYTHON "Build the Python package (pybind11; python/)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -32,8 +33,27 @@ if(MESOPART_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)
 endif()
 
+if(MESOPART_SANITIZE OR MESOPART_FUZZ)
+  # An instrumented extension cannot be loaded into a plain interpreter.
+  set(MESOPART_PYTHON OFF)
+endif()
+if(MESOPART_PYTHON)
+  # Debian's interpreter, whose python3-* packages (numpy, pytest) the tests use, not whatever
+  # python3 comes first on PATH.
+  if(NOT Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  # The extension module links the static library into a shared object.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
+
 add_subdirectory(src)
 add_subdirectory(apps/mesopart)
+if(MESOPART_PYTHON)
+  add_subdirectory(python)
+endif()
 add_subdirectory(validation)
 
 if(MESOPART_TESTS)

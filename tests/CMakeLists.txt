@@ -49,3 +49,16 @@ foreach(script ${MESOPART_CLI_TESTS})
   add_test(NAME cli.${name} COMMAND bash ${script} $<TARGET_FILE:mesopart_cli> ${PROJECT_SOURCE_DIR})
   set_tests_properties(cli.${name} PROPERTIES LABELS cli)
 endforeach()
+
+# The Python package's tests (pytest, Debian's python3-pytest), one ctest per file, run against
+# the package assembled in the build tree.
+if(MESOPART_PYTHON)
+  file(GLOB MESOPART_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+  foreach(file ${MESOPART_PYTHON_TESTS})
+    get_filename_component(name ${file} NAME_WE)
+    add_test(NAME python.${name}
+      COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file})
+    set_tests_properties(python.${name} PROPERTIES LABELS python
+      ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MESOPART_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  endforeach()
+endif()

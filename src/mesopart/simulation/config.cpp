@@ -538,9 +538,19 @@ void apply_start_frame(const TomlTable& t, const BoxSpec& box_spec, const fs::pa
 /// any.
 std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
                                      const fs::path& input_dir, System& system,
-                                     bool assign_velocities = true) {
+                                     const Frame* arrays, bool assign_velocities = true) {
   const TomlTable t = root.required_table("particles");
-  const std::string source = t.required_choice("source", {"lattice", "random", "file"});
+  const std::string source =
+      t.required_choice("source", {"lattice", "random", "file", "arrays"});
+  if (source == "arrays") {
+    if (!arrays)
+      t.fail("source",
+             "source = \"arrays\" takes the particles the Python API passes "
+             "(mesopart.Simulation.from_dict(..., particles=...))",
+             "from a file: source = \"file\"");
+    if (!box.box)
+      t.fail("source", "source = \"arrays\" needs a [box] (lengths, or lo and hi)");
+  }
   if (source != "random")
     for (const char* key :
          {"radius_distribution", "radius", "large_radius", "large_fraction", "lognormal_sigma",
@@ -548,6 +558,8 @@ std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
       t.forbid(key, "it is used only with source = \"random\"");
   if (source != "lattice") t.forbid("lattice", "it is used only with source = \"lattice\"");
   if (source != "file") {
+    t.forbid("format", "it is used only with source = \"file\"");
+    t.forbid("atom_style", "it is used only with source = \"file\"");
     t.forbid("file", "it is used only with source = \"file\"");
     t.forbid("frame", "it is used only with source = \"file\"");
     t.forbid("ignore_columns", "it is used only with source = \"file\"");
@@ -555,10 +567,17 @@ std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
   if (source == "random") t.forbid("number_density", "use packing_fraction or a [box]");
   // A file replaces the particles; a lattice or an insertion adds to those already there
   // (substrates, rigid-body members).
-  const std::size_t first = source == "file" ? 0 : system.particles.n_local();
+  const bool replaces = source == "file" || source == "arrays";
+  const std::size_t first = replaces ? 0 : system.particles.n_local();
   if (source == "lattice") fill_lattice(t, box, system);
   if (source == "random") fill_random(t, box, system);
   if (source == "file") fill_from_file(t, box, input_dir, system);
+  if (source == "arrays") {
+    for (const char* key : {"count", "lattice", "number_density", "packing_fraction", "species",
+                            "composition"})
+      t.forbid(key, "source = \"arrays\" takes the particles from the arrays");
+    apply_start_frame(t, box, "the particles arrays", *arrays, system);
+  }
   // Initial spin: [particles] omega for every particle of the table, else the species' omega
   // (a file's omega column, when it has one, was read already).
   const auto omega = t.find<Vec3>("omega");
@@ -566,7 +585,7 @@ std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
   for (std::size_t i = first; i < p.n_local(); ++i)
     if (omega)
       p.omega[i] = *omega;
-    else if (source != "file")
+    else if (!replaces)
       p.omega[i] = system.species[p.species[i]].omega;
   if (omega)
     for (std::size_t i = first; i < p.n_local(); ++i)
@@ -576,7 +595,7 @@ std::optional<double> read_particles(const TomlTable& root, const BoxSpec& box,
                            t.key_path("omega"), system.species[p.species[i]].name),
                "a frozen species does not turn: set omega in the [[species]] of the others");
   auto kT = t.find<double>("temperature", Range::non_negative());
-  if (!kT && source != "file") kT = 0.0;
+  if (!kT && !replaces) kT = 0.0;
   if (kT && assign_velocities)
     located(t.where("temperature"), [&] {
       if (*kT > 0)
@@ -1225,12 +1244,12 @@ RunConfig build(const TomlDocument& doc, const BuildOptions& options) {
   const BodyParts bodies = add_bodies(root, box.box, box.periodic, input_dir, system);
   std::optional<double> kT;
   if (!bodies.any) {
-    kT = read_particles(root, box, input_dir, system);
+    kT = read_particles(root, box, input_dir, system, options.start_frame.get());
   } else {
     if (root.table("particles").present()) {
       BoxSpec filled{system.box, box.periodic, box.periodic_given};
       const std::optional<double> particles_kT =
-          read_particles(root, filled, input_dir, system, false);
+          read_particles(root, filled, input_dir, system, options.start_frame.get(), false);
       const TomlTable particles = root.table("particles");
       if (particles_kT && particles.has("temperature") && bodies.kT && *bodies.kT != *particles_kT)
         particles.fail("temperature",

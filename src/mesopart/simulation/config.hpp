@@ -14,12 +14,17 @@
 
 namespace mesopart {
 
+struct Frame;
+
 struct BuildOptions {
   /// Resuming from a checkpoint: output files are appended to instead of truncated and no
   /// minimisation is planned (the CLI then loads the checkpoint into the simulation).
   bool resume = false;
   /// When non-empty, replaces [output] directory (the CLI's --output-dir, tests' temp dirs).
   std::string output_directory;
+  /// The particles of [particles] source = "arrays": the Python API's NumPy arrays, as a Frame
+  /// (its box is replaced by [box], which such an input must have).
+  std::shared_ptr<const Frame> start_frame = nullptr;
 };
 
 /// Where and when checkpoints are written. `path` is resolved against the output directory

@@ -1,0 +1,108 @@
+// _mesopart: the library's classes for Python (the `mesopart` package wraps it). A library
+// Error becomes mesopart.Error (a RuntimeError) with the same message and its `where` and
+// `hint` as attributes.
+#include <fmt/format.h>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "mesopart/core/error.hpp"
+
+namespace mesopart::python {
+
+std::vector<Vec3> vec3_rows(const py::array& a, const char* name, long n) {
+  const auto arr = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!arr || arr.ndim() != 2 || arr.shape(1) != 3 || (n >= 0 && arr.shape(0) != n))
+    throw py::value_error(fmt::format("{}: an array of shape ({}, 3) is wanted, not {}", name,
+                                      n >= 0 ? std::to_string(n) : "n",
+                                      py::str(a.attr("shape")).cast<std::string>()));
+  std::vector<Vec3> rows(static_cast<std::size_t>(arr.shape(0)));
+  const double* d = arr.data();
+  for (std::size_t i = 0; i < rows.size(); ++i) rows[i] = {d[3 * i], d[3 * i + 1], d[3 * i + 2]};
+  return rows;
+}
+
+template <class T>
+std::vector<T> column(const py::array& a, const char* name, long n) {
+  const auto arr = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
+  if (!arr || arr.ndim() != 1 || (n >= 0 && arr.shape(0) != n))
+    throw py::value_error(fmt::format("{}: an array of shape ({},) is wanted, not {}", name,
+                                      n >= 0 ? std::to_string(n) : "n",
+                                      py::str(a.attr("shape")).cast<std::string>()));
+  return {arr.data(), arr.data() + arr.shape(0)};
+}
+template std::vector<double> column(const py::array&, const char*, long);
+template std::vector<std::int64_t> column(const py::array&, const char*, long);
+template std::vector<int> column(const py::array&, const char*, long);
+
+template <class T>
+py::array view(T* data, std::size_t n, std::size_t width, py::handle owner, bool writeable) {
+  std::vector<py::ssize_t> shape{static_cast<py::ssize_t>(n)};
+  std::vector<py::ssize_t> strides{static_cast<py::ssize_t>(sizeof(T) * width)};
+  if (width > 1) {
+    shape.push_back(static_cast<py::ssize_t>(width));
+    strides.push_back(sizeof(T));
+  }
+  py::array a(py::dtype::of<T>(), shape, strides, data, owner);
+  if (!writeable) a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+template py::array view(double*, std::size_t, std::size_t, py::handle, bool);
+template py::array view(int*, std::size_t, std::size_t, py::handle, bool);
+template py::array view(std::int64_t*, std::size_t, std::size_t, py::handle, bool);
+
+Box box_from(const py::object& box) {
+  const auto vec = [](const py::handle& h, const char* name) {
+    try {
+      const auto a = h.cast<std::array<double, 3>>();
+      return Vec3{a[0], a[1], a[2]};
+    } catch (const py::cast_error&) {
+      throw py::value_error(fmt::format("{}: three numbers are wanted", name));
+    }
+  };
+  if (py::isinstance<py::dict>(box)) {
+    const py::dict d = box.cast<py::dict>();
+    if (!d.contains("lo") || !d.contains("hi"))
+      throw py::value_error("box: a dict with 'lo' and 'hi' (and optionally 'periodic')");
+    std::array<bool, 3> periodic{true, true, true};
+    if (d.contains("periodic")) periodic = d["periodic"].cast<std::array<bool, 3>>();
+    return Box(vec(d["lo"], "box lo"), vec(d["hi"], "box hi"), periodic);
+  }
+  const Vec3 l = vec(box, "box lengths");
+  if (!(l.x > 0 && l.y > 0 && l.z > 0)) throw py::value_error("box lengths must be > 0");
+  return Box({0, 0, 0}, l);
+}
+
+py::dict box_dict(const Box& box) {
+  py::dict d;
+  d["lo"] = py::make_tuple(box.lo().x, box.lo().y, box.lo().z);
+  d["hi"] = py::make_tuple(box.hi().x, box.hi().y, box.hi().z);
+  d["lengths"] = py::make_tuple(box.length(0), box.length(1), box.length(2));
+  d["periodic"] = py::make_tuple(box.periodic(0), box.periodic(1), box.periodic(2));
+  return d;
+}
+
+}  // namespace mesopart::python
+
+PYBIND11_MODULE(_mesopart, m) {
+  namespace py = pybind11;
+  using namespace mesopart::python;
+  static_assert(sizeof(mesopart::Vec3) == 3 * sizeof(double), "Vec3 views need packed doubles");
+  m.doc() = "mesopart's engine: step-based and event-driven simulations, and its analyses";
+  m.attr("__version__") = MESOPART_VERSION;
+  static py::exception<mesopart::Error> error(m, "Error", PyExc_RuntimeError);
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const mesopart::Error& e) {
+      py::object instance = py::reinterpret_borrow<py::object>(error.ptr())(e.what());
+      instance.attr("message") = e.message();
+      instance.attr("where") = e.where();
+      instance.attr("hint") = e.hint();
+      PyErr_SetObject(error.ptr(), instance.ptr());
+    }
+  });
+  bind_simulation(m);
+  bind_event_driven(m);
+  bind_analysis(m);
+}
