@@ -27,6 +27,10 @@ find_package(tomlplusplus REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+# HDF5 (C API): io/h5md_file, the [output.h5md] trajectories. FindHDF5 test-compiles a C file,
+# so C must be an enabled language (nothing of mesopart is C).
+enable_language(C)
+find_package(HDF5 REQUIRED COMPONENTS C)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
 if(MESOPART_OPENMP)
   find_package(OpenMP REQUIRED COMPONENTS CXX)

@@ -5,6 +5,8 @@ target_include_directories(mesopart PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${RANDOM1
 target_link_libraries(mesopart PUBLIC fmt::fmt tomlplusplus::tomlplusplus)
 # Eigen (header-only) is used inside .cpp files only: the sparse solve of fibres/fibre_conductance.
 target_link_libraries(mesopart PRIVATE Eigen3::Eigen)
+# The HDF5 C library is called from io/h5md_file.cpp only; its header keeps hdf5.h out.
+target_link_libraries(mesopart PRIVATE HDF5::HDF5)
 if(MESOPART_OPENMP)
   target_link_libraries(mesopart PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(mesopart PUBLIC MESOPART_HAVE_OPENMP=1)

@@ -36,6 +36,7 @@
 #include "mesopart/simulation/config_bodies.hpp"
 #include "mesopart/simulation/config_body_analysis.hpp"
 #include "mesopart/simulation/config_granular.hpp"
+#include "mesopart/simulation/config_h5md.hpp"
 #include "mesopart/simulation/observers/analysis_observers.hpp"
 #include "mesopart/simulation/observers/dpd_temperature_check.hpp"
 #include "mesopart/simulation/observers/vtk_writer.hpp"
@@ -1054,6 +1055,7 @@ Outputs read_output(const TomlTable& root, const BuildOptions& options, std::uin
     }
     vtk.finish();
   }
+  read_h5md_output(t, out.directory, append, rotating, sim);
 
   const TomlTable ckpt = t.table("checkpoint");
   if (ckpt.present()) {

@@ -248,6 +248,9 @@ EventDrivenConfig build(const TomlDocument& doc, const BuildOptions& options) {
   const fs::path dir = options.output_directory.empty()
                            ? fs::path(output.optional<std::string>("directory", "."))
                            : fs::path(options.output_directory);
+  output.forbid("h5md",
+                "event-driven runs write no H5MD file (only step-based runs do); write the "
+                "trajectory with [output.trajectory] (extxyz)");
   output.finish();
   std::error_code ec;
   fs::create_directories(dir, ec);

@@ -12,6 +12,20 @@ namespace mesopart {
 class Simulation;
 class OutputFile;
 
+/// An output that grows by whole frames rather than bytes (an HDF5 file: [output.h5md]). It
+/// takes part in checkpoints as an OutputFile does, with a count of frames for a length: each
+/// checkpoint records it, and a resume cuts the file back to it (simulation/output_lengths).
+class FrameOutput {
+ public:
+  virtual ~FrameOutput() = default;
+  virtual const std::string& path() const = 0;
+  /// Puts the frames written so far on the disk and returns their number.
+  virtual std::uint64_t sync() = 0;
+  /// A resumed run's file held `frames` frames at the checkpoint `source`: the file is cut back
+  /// to them before the first frame is appended.
+  virtual void resume_at(std::uint64_t frames, const std::string& source) = 0;
+};
+
 class Observer {
  public:
   explicit Observer(std::uint64_t every) : every_(every) {}
@@ -34,6 +48,8 @@ class Observer {
   /// The files it appends to as the run goes. Every checkpoint puts them on the disk and
   /// records their lengths; a resume cuts them back to those (simulation/output_lengths).
   virtual std::vector<OutputFile*> appended_files() { return {}; }
+  /// The same for outputs counted in frames.
+  virtual std::vector<FrameOutput*> appended_frame_outputs() { return {}; }
   /// The files it rewrites whole through io/atomic_file (a pattern may hold "{step}"): a new
   /// run removes the temp files a killed rewrite of them left behind.
   virtual std::vector<std::string> replaced_files() const { return {}; }

@@ -13,7 +13,8 @@ namespace mesopart {
 namespace {
 
 /// What names a file across a resume: its writer and its file name.
-std::string entry_key(const Observer& o, const OutputFile& file) {
+template <class File>
+std::string entry_key(const Observer& o, const File& file) {
   return o.name() + "/" + std::filesystem::path(file.path()).filename().string();
 }
 
@@ -22,10 +23,16 @@ std::string entry_key(const Observer& o, const OutputFile& file) {
 void save_output_lengths(ByteWriter& w, const std::vector<std::unique_ptr<Observer>>& observers) {
   w.put(kOutputLengthsTag);
   std::uint64_t n = 0;
-  for (const auto& o : observers) n += o->appended_files().size();
+  for (const auto& o : observers)
+    n += o->appended_files().size() + o->appended_frame_outputs().size();
   w.put<std::uint64_t>(n);
   for (const auto& o : observers)
     for (OutputFile* file : o->appended_files()) {
+      w.put_string(entry_key(*o, *file));
+      w.put<std::uint64_t>(file->sync());
+    }
+  for (const auto& o : observers)
+    for (FrameOutput* file : o->appended_frame_outputs()) {
       w.put_string(entry_key(*o, *file));
       w.put<std::uint64_t>(file->sync());
     }
@@ -48,6 +55,10 @@ void load_output_lengths(ByteReader& r, const std::vector<std::unique_ptr<Observ
   }
   for (const auto& o : observers)
     for (OutputFile* file : o->appended_files())
+      if (auto it = lengths.find(entry_key(*o, *file)); it != lengths.end())
+        file->resume_at(it->second, source);
+  for (const auto& o : observers)
+    for (FrameOutput* file : o->appended_frame_outputs())
       if (auto it = lengths.find(entry_key(*o, *file)); it != lengths.end())
         file->resume_at(it->second, source);
 }

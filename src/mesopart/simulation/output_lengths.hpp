@@ -2,7 +2,8 @@
 // keeps its two lengths in its own payload). Written after the observers' states: one entry per
 // file an observer appends to, named by the observer and the file's name (not its directory:
 // a run split over two output directories writes the same checkpoints), with its length at the
-// checkpoint, after OutputFile::sync put it on the disk. A resume hands each file its length
+// checkpoint, after OutputFile::sync put it on the disk; an output counted in frames
+// (FrameOutput: the H5MD file) records its number of frames the same way. A resume hands each file its length
 // (OutputFile::resume_at), and the file is cut back to it before the resumed run appends.
 // Entries are matched by name because a resume may add or drop stateless writers ([output] is
 // run control, checkpoint_fingerprint.hpp): a writer the checkpoint does not know appends to its
