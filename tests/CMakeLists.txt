@@ -19,6 +19,8 @@ foreach(layer_dir ${MESOPART_UNIT_LAYERS})
     endif()
   endif()
 endforeach()
+# tests/unit/io/test_h5md_file.cpp reads what io/h5md_file writes with the HDF5 C API itself.
+target_link_libraries(unit_io PRIVATE HDF5::HDF5)
 
 file(GLOB MESOPART_VALIDATION_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/validation/*.cpp)
 if(MESOPART_VALIDATION_SOURCES)
