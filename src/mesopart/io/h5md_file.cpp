@@ -405,6 +405,16 @@ std::size_t H5mdFile::declare_series(const std::string& path, H5mdType type,
   s.item.assign(item.begin(), item.end());
   for (hsize_t d : s.item) s.count *= static_cast<std::size_t>(d);
   s.own_clock = clock.empty();
+  // A failure below closes what was opened, so that the file itself can close.
+  struct CloseOnFailure {
+    Series& series;
+    bool armed = true;
+    ~CloseOnFailure() {
+      if (armed)
+        for (hid_t id : {series.value, series.step, series.time})
+          if (id >= 0) H5Dclose(id);
+    }
+  } guard{s};
   const Series* owner = nullptr;
   if (!s.own_clock) {
     const auto it = std::find_if(series_.begin(), series_.end(),
@@ -477,7 +487,8 @@ std::size_t H5mdFile::declare_series(const std::string& path, H5mdType type,
       }
     }
   }
-  series_.push_back(std::move(s));
+  series_.push_back(s);
+  guard.armed = false;
   return series_.size() - 1;
 }
 
