@@ -16,7 +16,8 @@ namespace mesopart::config_detail {
 
 /// The sphere-size keys of a table (radius_distribution = "mono" | "bidisperse" | "lognormal",
 /// radius, large_radius, large_fraction, lognormal_sigma), shared by [particles] and
-/// [event_driven]; `species_radius` is the radius when the table has none. Defined in config.cpp.
+/// [event_driven]; `species_radius` is the radius when the table has none. Defined in
+/// config_particles.cpp.
 RadiusDistribution read_radius_distribution(const TomlTable& t, double species_radius);
 
 /// Runs `f`; an Error it throws is re-located at `where` (its message and hint are kept), so a
