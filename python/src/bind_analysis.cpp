@@ -9,6 +9,8 @@
 #include "mesopart/analysis/msd.hpp"
 #include "mesopart/analysis/orientational_order.hpp"
 #include "mesopart/analysis/rdf.hpp"
+#include "mesopart/fibres/fibre_clusters.hpp"
+#include "mesopart/fibres/fibre_conductance.hpp"
 
 namespace mesopart::python {
 
@@ -146,6 +148,60 @@ origins='all'); the same tags in every frame, in any order.)");
         return d;
       },
       py::arg("axes"), "Nematic order S2 and director of (n, 3) rod axes");
+  a.def(
+      "fibre_network",
+      [](const py::array& centres, const py::array& axes, const py::object& lengths,
+         const py::object& diameters, const py::object& box, double delta,
+         std::optional<int> conductance_axis, const std::string& law, double r0, double xi) {
+        const auto c = vec3_rows(centres, "centres");
+        const auto u = vec3_rows(axes, "axes", static_cast<long>(c.size()));
+        const auto per_fibre = [&](const py::object& v, const char* name) {
+          if (py::isinstance<py::float_>(v) || py::isinstance<py::int_>(v))
+            return std::vector<double>(c.size(), v.cast<double>());
+          return column<double>(v.cast<py::array>(), name, static_cast<long>(c.size()));
+        };
+        FibreSet f;
+        f.box = box_from(box);
+        const auto l = per_fibre(lengths, "lengths");
+        const auto d = per_fibre(diameters, "diameters");
+        for (std::size_t i = 0; i < c.size(); ++i) f.add(c[i], u[i], l[i], d[i]);
+        check_fibres(f, delta, "fibre_network");
+        const FibreNetwork net = analyse_fibre_network(f, delta);
+        const FibreNetworkSummary& s = net.summary;
+        py::dict r;
+        r["fibres"] = s.fibres;
+        r["contacts"] = s.contacts;
+        r["clusters"] = s.clusters;
+        r["largest_fraction"] = s.largest_fraction;
+        r["mean_cluster_size"] = s.mean_cluster_size;
+        r["contacts_per_fibre"] = s.contacts_per_fibre;
+        r["wraps"] = s.wraps;
+        r["spans"] = s.spans;
+        if (conductance_axis) {
+          ResistorModel model;
+          if (law != "constant" && law != "tunnelling")
+            throw py::value_error("law: 'constant' or 'tunnelling'");
+          model.law = law == "constant" ? ResistorModel::Law::constant
+                                        : ResistorModel::Law::tunnelling;
+          model.r0 = r0;
+          model.xi = xi;
+          ConductanceOptions options;
+          options.electrode_delta = delta;
+          const ConductanceResult g =
+              fibre_conductance(f, net.contacts, *conductance_axis, model, options);
+          r["conductance"] = g.conductance;
+          r["backbone_fraction"] = g.backbone_fraction;
+        }
+        return r;
+      },
+      py::arg("centres"), py::arg("axes"), py::arg("lengths"), py::arg("diameters"),
+      py::arg("box"), py::arg("delta") = 0.0, py::arg("conductance_axis") = py::none(),
+      py::arg("law") = "constant", py::arg("r0") = 1.0, py::arg("xi") = 1.0,
+      R"(The contact network of spherocylinders (centres, unit axes, tip-to-tip lengths and
+diameters, per fibre or one for all) connected when their surfaces come within `delta`:
+clusters, the largest cluster's fraction, whether a cluster wraps each periodic axis, and with
+conductance_axis the Kirchhoff conductance along it (resistor law constant or tunnelling, R0,
+xi), as [analysis.fibre_network] computes them.)");
   a.def(
       "cubatic_order",
       [](const py::array& orientations) { return cubatic_order(quaternions(orientations)); },

@@ -176,3 +176,20 @@ def test_run_releases_the_gil(tmp_path):
     during = [x for x in ticks if start < x < end]
     # A held GIL would let the other thread tick at most at the run's start and end.
     assert end - start > 0.05 and len(during) > 10, (end - start, len(during))
+
+
+def test_fibre_network_of_a_chain_wraps_and_conducts():
+    # Ten touching rods along x in a periodic box of 10: one cluster that wraps x and not y,
+    # each contact a resistor R0 = 1 in series: G = 1/10 along x; cut one rod out and no path
+    # wraps.
+    n = 10
+    centres = np.array([[k + 0.5, 1.0, 1.0] for k in range(n)])
+    axes = np.tile([1.0, 0.0, 0.0], (n, 1))
+    net = mesopart.analysis.fibre_network(centres, axes, 1.0 + 1e-9, 0.2, [10, 4, 4],
+                                          delta=1e-6, conductance_axis=0)
+    assert net["clusters"] == 1 and net["contacts"] == n
+    assert net["wraps"] == [True, False, False]
+    assert abs(net["conductance"] - 1 / n) < 1e-9, net["conductance"]
+    cut = mesopart.analysis.fibre_network(centres[1:], axes[1:], 1.0 + 1e-9, 0.2, [10, 4, 4],
+                                          delta=1e-6, conductance_axis=0)
+    assert cut["wraps"] == [False, False, False] and cut["conductance"] == 0.0
