@@ -8,11 +8,11 @@
 The model is the TOML input's (docs/input-reference.md); Simulation.from_dict builds it from a
 dict with the same keys, and takes the particles from NumPy arrays. docs/python.md has the rest.
 """
-from ._mesopart import Error, EventDriven, __version__, analysis
+from ._mesopart import Error, EventDriven, __version__, analysis, styles
 from ._mesopart import Simulation as _Simulation
 from .toml_text import to_toml
 
-__all__ = ["Simulation", "EventDriven", "Error", "analysis", "to_toml", "from_dict",
+__all__ = ["Simulation", "EventDriven", "Error", "analysis", "styles", "to_toml", "from_dict",
            "__version__"]
 
 

@@ -7,6 +7,8 @@
 
 #include "bindings.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/interactions/registry.hpp"
+#include "mesopart/simulation/integrator_styles.hpp"
 
 namespace mesopart::python {
 
@@ -102,6 +104,42 @@ PYBIND11_MODULE(_mesopart, m) {
       PyErr_SetObject(error.ptr(), instance.ptr());
     }
   });
+  m.def(
+      "styles",
+      [] {
+        py::dict d;
+        py::list integrators;
+        for (const mesopart::IntegratorStyle& s : mesopart::integrator_styles()) {
+          py::list keys;
+          for (const mesopart::IntegratorKey& k : s.keys) {
+            py::dict key;
+            key["name"] = k.name;
+            key["type"] = k.integer ? "integer" : "float";
+            key["default"] = k.fallback ? py::cast(*k.fallback) : py::none();
+            key["range"] = k.range.describe();
+            key["meaning"] = k.meaning;
+            keys.append(key);
+          }
+          py::dict row;
+          row["name"] = s.name;
+          row["summary"] = s.summary;
+          row["rigid"] = s.rigid;
+          row["keys"] = keys;
+          integrators.append(row);
+        }
+        py::list pairs;
+        for (const mesopart::PairStyle& s : mesopart::pair_styles()) {
+          py::dict row;
+          row["name"] = std::string(s.name);
+          row["summary"] = std::string(s.summary);
+          pairs.append(row);
+        }
+        d["integrator"] = integrators;
+        d["pair"] = pairs;
+        return d;
+      },
+      "The styles a model may name, from the engine's own tables: [integrator] (with each "
+      "style's keys: type, default, range, meaning) and [[pair]]");
   bind_simulation(m);
   bind_event_driven(m);
   bind_analysis(m);

@@ -193,3 +193,24 @@ def test_fibre_network_of_a_chain_wraps_and_conducts():
     cut = mesopart.analysis.fibre_network(centres[1:], axes[1:], 1.0 + 1e-9, 0.2, [10, 4, 4],
                                           delta=1e-6, conductance_axis=0)
     assert cut["wraps"] == [False, False, False] and cut["conductance"] == 0.0
+
+
+def test_styles_come_from_the_engines_tables(tmp_path):
+    s = mesopart.styles()
+    names = [r["name"] for r in s["integrator"]]
+    assert names[:3] == ["nve", "nve_sphere", "berendsen"] and "rigid_berendsen" in names
+    berendsen = next(r for r in s["integrator"] if r["name"] == "berendsen")
+    keys = {k["name"]: k for k in berendsen["keys"]}
+    assert keys["tau"]["default"] is None and keys["tau"]["range"] == "must be > 0"
+    dpd_vv = next(r for r in s["integrator"] if r["name"] == "dpd_vv")
+    assert dpd_vv["keys"][0]["name"] == "lambda" and dpd_vv["keys"][0]["default"] == 0.65
+    assert "dpd" in [r["name"] for r in s["pair"]]
+    # Every listed style builds from a dict with its required keys.
+    for row in s["integrator"]:
+        if row["rigid"] or row["name"] in ("shardlow", "nve_sphere"):
+            continue
+        integrator = {"style": row["name"], "dt": 0.001}
+        integrator.update({k["name"]: 1.0 for k in row["keys"] if k["default"] is None})
+        m = dict(model(steps=2), integrator=integrator)
+        sim = mesopart.Simulation.from_dict(m, particles=arrays(), output_dir=str(tmp_path))
+        assert sim.run() == 2, row["name"]

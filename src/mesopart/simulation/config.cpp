@@ -2,6 +2,7 @@
 #include "mesopart/simulation/config_util.hpp"
 #include "mesopart/simulation/config_outputs.hpp"
 #include "mesopart/simulation/config_particles.hpp"
+#include "mesopart/simulation/integrator_styles.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -302,76 +303,77 @@ struct DpdThermostats {
   double kT = 0.0;                      ///< their common temperature
 };
 
+/// "style = \"a\" or \"b\"": the styles that read `key`, for the refusal of it in others.
+std::string styles_reading(const std::string& key) {
+  std::vector<std::string> names;
+  for (const IntegratorStyle& s : integrator_styles())
+    for (const IntegratorKey& k : s.keys)
+      if (k.name == key) names.push_back(fmt::format("\"{}\"", s.name));
+  return fmt::format("style = {}", fmt::join(names, " or "));
+}
+
+/// [integrator], built from its row of integrator_styles(): the checks each row's flags ask for,
+/// the keys of other styles refused, this style's keys read with their ranges and defaults.
 std::unique_ptr<Integrator> read_integrator(const TomlTable& root, System& system,
                                             const DpdThermostats& dpd) {
   const TomlTable t = root.required_table("integrator");
-  const std::string style = t.required_choice(
-      "style",
-      {"nve", "nve_sphere", "berendsen", "dpd_vv", "shardlow", "rigid_nve", "rigid_berendsen"});
-  const bool rigid = style == "rigid_nve" || style == "rigid_berendsen";
-  if (!system.bodies.empty() && !rigid)
+  std::vector<std::string> names;
+  for (const IntegratorStyle& s : integrator_styles()) names.push_back(s.name);
+  const IntegratorStyle& style = *find_integrator_style(t.required_choice("style", names));
+  if (!system.bodies.empty() && !style.rigid)
     t.fail("style",
            fmt::format("{} = \"{}\" moves free particles only, but [[body]] made {} rigid bodies",
-                       t.key_path("style"), style, system.bodies.size()),
+                       t.key_path("style"), style.name, system.bodies.size()),
            "use style = \"rigid_nve\" (NVE, or with a DPD thermostat pair) or "
            "\"rigid_berendsen\" (NVT)");
-  if (!rigid) t.forbid("rotation_substeps", "it is used only with the rigid styles");
-  for (int k = 0; k < system.species.size(); ++k)
-    if (system.species[k].frozen && style != "nve_sphere")
-      t.fail("style",
-             fmt::format("species '{}' is frozen, which only {} = \"nve_sphere\" honours",
-                         system.species[k].name, t.key_path("style")),
-             "use style = \"nve_sphere\" (velocity Verlet with rotation, for granular runs)");
+  for (const IntegratorStyle& other : integrator_styles())
+    for (const IntegratorKey& k : other.keys)
+      if (std::none_of(style.keys.begin(), style.keys.end(),
+                       [&](const IntegratorKey& mine) { return mine.name == k.name; }))
+        t.forbid(k.name, "it is used only with " + styles_reading(k.name));
+  if (!style.honours_frozen)
+    for (int k = 0; k < system.species.size(); ++k)
+      if (system.species[k].frozen)
+        t.fail("style",
+               fmt::format("species '{}' is frozen, which only {} = \"nve_sphere\" honours",
+                           system.species[k].name, t.key_path("style")),
+               "use style = \"nve_sphere\" (velocity Verlet with rotation, for granular runs)");
   system.dt = t.required<double>("dt", Range::positive());
-  std::unique_ptr<Integrator> integrator;
-  if (style != "berendsen" && style != "rigid_berendsen") {
-    t.forbid("temperature", "it is used only with style = \"berendsen\" or \"rigid_berendsen\"");
-    t.forbid("tau", "it is used only with style = \"berendsen\" or \"rigid_berendsen\"");
-  }
-  if (style != "dpd_vv") t.forbid("lambda", "it is used only with style = \"dpd_vv\"");
-  if (style == "berendsen" || style == "rigid_berendsen") {
-    if (!dpd.thermostats.empty())
-      t.fail("style",
-             fmt::format("{} = \"berendsen\" rescales velocities, but {} is a DPD thermostat: "
-                         "DPD is the thermostat",
-                         t.key_path("style"), dpd.pair_paths.front()),
-             rigid ? "use style = \"rigid_nve\": with the DPD pair forces acting on the member "
-                     "spheres it samples kT and conserves momentum"
-                   : "use style = \"dpd_vv\" or \"shardlow\": the dissipative and random pair "
-                     "forces hold the temperature at kT without breaking momentum conservation");
-    const double kT = t.required<double>("temperature", Range::positive());
-    const double tau = t.required<double>("tau", Range::positive());
-    if (rigid)
-      integrator = std::make_unique<RigidBerendsen>(
-          kT, tau, t.optional<int>("rotation_substeps", 1, Range::closed(1, 1000)));
+  if (style.rescales_velocities && !dpd.thermostats.empty())
+    t.fail("style",
+           fmt::format("{} = \"{}\" rescales velocities, but {} is a DPD thermostat: DPD is the "
+                       "thermostat",
+                       t.key_path("style"), style.name, dpd.pair_paths.front()),
+           style.rigid ? "use style = \"rigid_nve\": with the DPD pair forces acting on the "
+                         "member spheres it samples kT and conserves momentum"
+                       : "use style = \"dpd_vv\" or \"shardlow\": the dissipative and random "
+                         "pair forces hold the temperature at kT without breaking momentum "
+                         "conservation");
+  if (style.needs_one_dpd_thermostat && dpd.thermostats.size() != 1)
+    t.fail("style",
+           dpd.thermostats.empty()
+               ? fmt::format("{} = \"{}\" integrates the DPD dissipative and random forces, but "
+                             "no [[pair]] has them",
+                             t.key_path("style"), style.name)
+               : fmt::format("{} = \"{}\" integrates one DPD thermostat, but {} [[pair]] tables "
+                             "have one ({})",
+                             t.key_path("style"), style.name, dpd.thermostats.size(),
+                             fmt::join(dpd.pair_paths, ", ")),
+           "give exactly one [[pair]] with style = \"dpd\" or \"dpd_thermostat\"");
+  IntegratorInputs inputs;
+  inputs.thermostats = dpd.thermostats;
+  for (const IntegratorKey& k : style.keys) {
+    double value = 0;
+    if (k.integer)
+      value = k.fallback ? t.optional<int>(k.name, static_cast<int>(*k.fallback), k.range)
+                         : t.required<int>(k.name, k.range);
     else
-      integrator = std::make_unique<Berendsen>(kT, tau);
-  } else if (style == "rigid_nve") {
-    integrator =
-        std::make_unique<RigidNve>(t.optional<int>("rotation_substeps", 1, Range::closed(1, 1000)));
-  } else if (style == "dpd_vv") {
-    const double lambda = t.optional<double>("lambda", 0.65, Range::closed(0.0, 1.0));
-    integrator = std::make_unique<GrootWarrenVerlet>(lambda);
-  } else if (style == "shardlow") {
-    if (dpd.thermostats.size() != 1)
-      t.fail("style",
-             dpd.thermostats.empty()
-                 ? fmt::format("{} = \"shardlow\" integrates the DPD dissipative and random "
-                               "forces, but no [[pair]] has them",
-                               t.key_path("style"))
-                 : fmt::format("{} = \"shardlow\" integrates one DPD thermostat, but {} "
-                               "[[pair]] tables have one ({})",
-                               t.key_path("style"), dpd.thermostats.size(),
-                               fmt::join(dpd.pair_paths, ", ")),
-             "give exactly one [[pair]] with style = \"dpd\" or \"dpd_thermostat\"");
-    integrator = std::make_unique<ShardlowS1>(*dpd.thermostats.front());
-  } else if (style == "nve_sphere") {
-    integrator = std::make_unique<NveSphere>();
-  } else {
-    integrator = std::make_unique<VelocityVerlet>();
+      value = k.fallback ? t.optional<double>(k.name, *k.fallback, k.range)
+                         : t.required<double>(k.name, k.range);
+    inputs.values.emplace(k.name, value);
   }
   t.finish();
-  return integrator;
+  return style.make(inputs);
 }
 
 /// [barostat]: wraps `inner` in a Berendsen-type barostat that scales the box and the

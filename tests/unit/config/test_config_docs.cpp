@@ -10,6 +10,7 @@
 
 #include "config_test_util.hpp"
 #include "mesopart/simulation/config_event_driven.hpp"
+#include "mesopart/simulation/integrator_styles.hpp"
 
 using namespace mesopart;
 using namespace mesopart::config_test;
@@ -76,4 +77,27 @@ TEST(ConfigDocs, ExampleFilesBuild) {
     ++built;
   }
   EXPECT_GT(built, 0);
+}
+
+/// The text of the section of docs/input-reference.md headed `heading` (up to the next "## ").
+static std::string reference_section(const std::string& heading) {
+  std::ifstream in(std::string(MESOPART_SOURCE_DIR) + "/docs/input-reference.md");
+  std::stringstream all;
+  all << in.rdbuf();
+  const std::string text = all.str();
+  const auto start = text.find("\n" + heading + "\n");
+  if (start == std::string::npos) return {};
+  const auto end = text.find("\n## ", start + heading.size() + 2);
+  return text.substr(start, end == std::string::npos ? std::string::npos : end - start);
+}
+
+TEST(ConfigDocs, EveryIntegratorStyleAndKeyIsInTheReference) {
+  const std::string section = reference_section("## `[integrator]`");
+  ASSERT_FALSE(section.empty());
+  for (const IntegratorStyle& style : integrator_styles()) {
+    EXPECT_NE(section.find("`\"" + style.name + "\"`"), std::string::npos) << style.name;
+    for (const IntegratorKey& key : style.keys)
+      EXPECT_NE(section.find("| `" + key.name + "`"), std::string::npos)
+          << style.name << ": " << key.name;
+  }
 }
