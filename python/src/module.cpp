@@ -8,6 +8,7 @@
 #include "bindings.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/interactions/registry.hpp"
+#include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/integrator_styles.hpp"
 
 namespace mesopart::python {
@@ -107,39 +108,59 @@ PYBIND11_MODULE(_mesopart, m) {
   m.def(
       "styles",
       [] {
-        py::dict d;
-        py::list integrators;
-        for (const mesopart::IntegratorStyle& s : mesopart::integrator_styles()) {
-          py::list keys;
-          for (const mesopart::IntegratorKey& k : s.keys) {
+        const auto keys_of = [](const std::vector<mesopart::StyleKey>& keys) {
+          py::list out;
+          for (const mesopart::StyleKey& k : keys) {
             py::dict key;
             key["name"] = k.name;
             key["type"] = k.integer ? "integer" : "float";
             key["default"] = k.fallback ? py::cast(*k.fallback) : py::none();
             key["range"] = k.range.describe();
             key["meaning"] = k.meaning;
-            keys.append(key);
+            out.append(key);
           }
+          return out;
+        };
+        py::dict d;
+        py::list integrators, pairs, normal, tangential;
+        for (const mesopart::IntegratorStyle& s : mesopart::integrator_styles()) {
           py::dict row;
           row["name"] = s.name;
           row["summary"] = s.summary;
           row["rigid"] = s.rigid;
-          row["keys"] = keys;
+          row["keys"] = keys_of(s.keys);
           integrators.append(row);
         }
-        py::list pairs;
         for (const mesopart::PairStyle& s : mesopart::pair_styles()) {
           py::dict row;
           row["name"] = std::string(s.name);
           row["summary"] = std::string(s.summary);
           pairs.append(row);
         }
+        for (const mesopart::NormalLawRow& s : mesopart::normal_laws()) {
+          py::dict row;
+          row["name"] = s.name;
+          row["summary"] = s.summary;
+          row["keys"] = keys_of(s.keys);
+          row["default_tangential"] = s.default_tangential;
+          normal.append(row);
+        }
+        for (const mesopart::TangentialLawRow& s : mesopart::tangential_laws()) {
+          py::dict row;
+          row["name"] = s.name;
+          row["summary"] = s.summary;
+          row["keys"] = keys_of(s.keys);
+          tangential.append(row);
+        }
         d["integrator"] = integrators;
         d["pair"] = pairs;
+        d["granular.normal"] = normal;
+        d["granular.tangential"] = tangential;
         return d;
       },
-      "The styles a model may name, from the engine's own tables: [integrator] (with each "
-      "style's keys: type, default, range, meaning) and [[pair]]");
+      "The styles a model may name, from the engine's own tables: [integrator] styles and the "
+      "[granular] contact laws (each with its keys: type, default, range, meaning), and the "
+      "[[pair]] styles");
   bind_simulation(m);
   bind_event_driven(m);
   bind_analysis(m);

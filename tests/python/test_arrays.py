@@ -205,6 +205,9 @@ def test_styles_come_from_the_engines_tables(tmp_path):
     dpd_vv = next(r for r in s["integrator"] if r["name"] == "dpd_vv")
     assert dpd_vv["keys"][0]["name"] == "lambda" and dpd_vv["keys"][0]["default"] == 0.65
     assert "dpd" in [r["name"] for r in s["pair"]]
+    hooke = next(r for r in s["granular.normal"] if r["name"] == "hooke")
+    assert hooke["keys"][0]["name"] == "kn" and hooke["default_tangential"] == "linear"
+    assert [r["name"] for r in s["granular.tangential"]] == ["none", "linear", "mindlin"]
     # Every listed style builds from a dict with its required keys.
     for row in s["integrator"]:
         if row["rigid"] or row["name"] in ("shardlow", "nve_sphere"):

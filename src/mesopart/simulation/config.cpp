@@ -362,16 +362,7 @@ std::unique_ptr<Integrator> read_integrator(const TomlTable& root, System& syste
            "give exactly one [[pair]] with style = \"dpd\" or \"dpd_thermostat\"");
   IntegratorInputs inputs;
   inputs.thermostats = dpd.thermostats;
-  for (const IntegratorKey& k : style.keys) {
-    double value = 0;
-    if (k.integer)
-      value = k.fallback ? t.optional<int>(k.name, static_cast<int>(*k.fallback), k.range)
-                         : t.required<int>(k.name, k.range);
-    else
-      value = k.fallback ? t.optional<double>(k.name, *k.fallback, k.range)
-                         : t.required<double>(k.name, k.range);
-    inputs.values.emplace(k.name, value);
-  }
+  inputs.values = read_style_keys(t, style.keys);
   t.finish();
   return style.make(inputs);
 }

@@ -3,11 +3,14 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <algorithm>
+
 #include "mesopart/core/error.hpp"
 #include "mesopart/interactions/granular/granular_pair.hpp"
 #include "mesopart/interactions/granular/walls.hpp"
 #include "mesopart/interactions/gravity.hpp"
 #include "mesopart/particles/substrate.hpp"
+#include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/observers/granular_observers.hpp"
 #include "mesopart/simulation/simulation.hpp"
 
@@ -99,24 +102,40 @@ GranularParts read_granular(const TomlTable& root, const System& system,
     return parts;
   }
   ContactSettings settings;
-  const std::string normal = t.optional_choice("normal", "hertz", {"hooke", "hertz", "hkk"});
-  settings.normal = normal == "hooke"   ? NormalModel::hooke
-                    : normal == "hertz" ? NormalModel::hertz
-                                        : NormalModel::hkk;
-  const std::string tangential =
-      t.optional_choice("tangential", normal == "hooke" ? "linear" : "mindlin",
-                        {"none", "linear", "mindlin"});
-  settings.tangential = tangential == "none"     ? TangentialModel::none
-                        : tangential == "linear" ? TangentialModel::linear
-                                                 : TangentialModel::mindlin;
-  if (settings.normal == NormalModel::hooke)
-    settings.kn = t.required<double>("kn", Range::positive());
-  else
-    t.forbid("kn", "the Hertz laws take their stiffness from young and poisson");
-  if (settings.tangential == TangentialModel::linear)
-    settings.kt_over_kn = t.optional<double>("kt_over_kn", 2.0 / 7.0, Range::positive());
-  else
-    t.forbid("kt_over_kn", "it is used only with tangential = \"linear\"");
+  // The laws and their keys from contact_laws' rows; a key of another law is refused.
+  std::vector<std::string> normal_names, tangential_names;
+  for (const NormalLawRow& r : normal_laws()) normal_names.push_back(r.name);
+  for (const TangentialLawRow& r : tangential_laws()) tangential_names.push_back(r.name);
+  const std::string normal_name = t.optional_choice("normal", "hertz", normal_names);
+  const NormalLawRow& normal = *std::find_if(normal_laws().begin(), normal_laws().end(),
+                                             [&](const NormalLawRow& r) { return r.name == normal_name; });
+  const std::string tangential_name =
+      t.optional_choice("tangential", normal.default_tangential, tangential_names);
+  const TangentialLawRow& tangential =
+      *std::find_if(tangential_laws().begin(), tangential_laws().end(),
+                    [&](const TangentialLawRow& r) { return r.name == tangential_name; });
+  settings.normal = normal.model;
+  settings.tangential = tangential.model;
+  const auto reads = [](const std::vector<StyleKey>& keys, const std::string& name) {
+    return std::any_of(keys.begin(), keys.end(), [&](const StyleKey& k) { return k.name == name; });
+  };
+  for (const NormalLawRow& other : normal_laws())
+    for (const StyleKey& k : other.keys)
+      if (!reads(normal.keys, k.name))
+        t.forbid(k.name, fmt::format("it is used only with normal = \"{}\" (the {} law takes {})",
+                                     other.name, normal.name,
+                                     normal.model == NormalModel::hooke
+                                         ? "its own keys"
+                                         : "its stiffness from young and poisson"));
+  for (const TangentialLawRow& other : tangential_laws())
+    for (const StyleKey& k : other.keys)
+      if (!reads(tangential.keys, k.name))
+        t.forbid(k.name, fmt::format("it is used only with tangential = \"{}\"", other.name));
+  const auto normal_values = read_style_keys(t, normal.keys);
+  const auto tangential_values = read_style_keys(t, tangential.keys);
+  if (const auto kn = normal_values.find("kn"); kn != normal_values.end()) settings.kn = kn->second;
+  if (const auto kt = tangential_values.find("kt_over_kn"); kt != tangential_values.end())
+    settings.kt_over_kn = kt->second;
   settings.tangential_damping = t.optional<bool>("tangential_damping", true);
   settings.limit_damping = t.optional<bool>("limit_damping", true);
 

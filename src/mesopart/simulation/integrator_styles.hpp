@@ -14,19 +14,14 @@
 
 #include "mesopart/integrators/integrator.hpp"
 #include "mesopart/io/toml_schema.hpp"
+#include "mesopart/simulation/style_key.hpp"
 
 namespace mesopart {
 
 class DpdThermostat;
 
 /// One key of a style's table (`dt` and `style`, which every style has, are not listed).
-struct IntegratorKey {
-  std::string name;
-  bool integer = false;             ///< read as an integer (else a float)
-  std::optional<double> fallback;   ///< the default; none: the key is required
-  Range range;
-  std::string meaning;
-};
+using IntegratorKey = StyleKey;
 
 /// What a factory gets: the values of its keys, and the DPD thermostats of the input's pairs.
 struct IntegratorInputs {

@@ -10,6 +10,7 @@
 
 #include "config_test_util.hpp"
 #include "mesopart/simulation/config_event_driven.hpp"
+#include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/integrator_styles.hpp"
 
 using namespace mesopart;
@@ -99,5 +100,20 @@ TEST(ConfigDocs, EveryIntegratorStyleAndKeyIsInTheReference) {
     for (const IntegratorKey& key : style.keys)
       EXPECT_NE(section.find("| `" + key.name + "`"), std::string::npos)
           << style.name << ": " << key.name;
+  }
+}
+
+TEST(ConfigDocs, EveryContactLawAndKeyIsInTheReference) {
+  const std::string section = reference_section("### `[granular]`");
+  ASSERT_FALSE(section.empty());
+  for (const NormalLawRow& law : normal_laws()) {
+    EXPECT_NE(section.find("\"" + law.name + "\""), std::string::npos) << law.name;
+    for (const StyleKey& key : law.keys)
+      EXPECT_NE(section.find("`" + key.name + "`"), std::string::npos) << law.name << ": " << key.name;
+  }
+  for (const TangentialLawRow& law : tangential_laws()) {
+    EXPECT_NE(section.find("\"" + law.name + "\""), std::string::npos) << law.name;
+    for (const StyleKey& key : law.keys)
+      EXPECT_NE(section.find("`" + key.name + "`"), std::string::npos) << law.name << ": " << key.name;
   }
 }

@@ -310,8 +310,8 @@ TEST(ConfigGranular, HookeNeedsKnAndHertzRefusesIt) {
     const Error e = caught([&] { build_input(text); });
     EXPECT_EQ(e.where(), at_line(text, "kn = 1.0e4", "granular.kn"));
     EXPECT_EQ(e.message(),
-              "'granular.kn' is not allowed here: the Hertz laws take their "
-              "stiffness from young and poisson");
+              "'granular.kn' is not allowed here: it is used only with normal = \"hooke\" "
+              "(the hertz law takes its stiffness from young and poisson)");
   }
 }
 
