@@ -49,8 +49,6 @@ if(MESOPART_PYTHON)
   endif()
   set(PYBIND11_FINDPYTHON ON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
-  # The extension module links the static library into a shared object.
-  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 endif()
 
 add_subdirectory(src)

@@ -5,7 +5,7 @@
 find_package(pybind11 CONFIG REQUIRED)
 pybind11_add_module(_mesopart MODULE
   src/module.cpp src/bind_simulation.cpp src/bind_event_driven.cpp src/bind_analysis.cpp)
-target_link_libraries(_mesopart PRIVATE mesopart)
+target_link_libraries(_mesopart PRIVATE mesopart_pic)
 mesopart_warnings(_mesopart)
 set(package_dir ${CMAKE_BINARY_DIR}/python/mesopart)
 set_target_properties(_mesopart PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${package_dir})
