@@ -2,27 +2,20 @@
 
 #include <algorithm>
 #include <iterator>
-#include <numeric>
 
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
 #include "mesopart/particles/elements.hpp"
+#include "mesopart/particles/tag_order.hpp"
 
 namespace mesopart {
 
 namespace {
 
-/// The local particles' indices in tag order: DL_POLY files list atoms by index, and ASE
-/// keeps the file's order, so a frame in storage order (which sorting changes) would permute
-/// the atoms between frames.
-std::vector<std::size_t> tag_order(const ParticleData& p) {
-  std::vector<std::size_t> order(p.n_local());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return p.tag[a] < p.tag[b]; });
-  return order;
-}
+// Atoms go in tag order (local_tag_order): DL_POLY files list atoms by index, and ASE keeps the
+// file's order, so a frame in storage order (which sorting changes) would permute the atoms
+// between frames.
 
 using Buffer = fmt::memory_buffer;
 
@@ -93,7 +86,7 @@ void write_dlpoly_config(std::ostream& out, const System& system, const DlpolyNa
   auto it = std::back_inserter(buf);
   fmt::format_to(it, "{}\n{:>10}{:>10}{:>10}\n", title_record(title), levcfg, imcon, p.n_local());
   if (imcon > 0) cell(buf, system.box);
-  for (const std::size_t i : tag_order(p)) {
+  for (const std::size_t i : local_tag_order(p)) {
     fmt::format_to(it, "{:<8}{:>10}\n", names.per_species[static_cast<std::size_t>(p.species[i])],
                    p.tag[i] + 1);
     vec(buf, p.x[i] - centre);
@@ -121,7 +114,7 @@ void write_dlpoly_history_frame(std::ostream& out, const System& system, const D
   fmt::format_to(it, "timestep{:>10}{:>10}{:>10}{:>10} {} {}\n", system.step, p.n_local(), keytrj,
                  imcon, system.dt, system.time);
   if (imcon > 0) cell(buf, system.box);
-  for (const std::size_t i : tag_order(p)) {
+  for (const std::size_t i : local_tag_order(p)) {
     fmt::format_to(it, "{:<8}{:>10} {} 0\n",
                    names.per_species[static_cast<std::size_t>(p.species[i])], p.tag[i] + 1,
                    p.mass[i]);

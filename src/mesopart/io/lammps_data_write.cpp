@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <iterator>
 #include <numbers>
-#include <numeric>
 #include <vector>
 
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/particles/tag_order.hpp"
 
 namespace mesopart {
 
@@ -23,10 +23,7 @@ void write_lammps_data(std::ostream& out, const System& system, const std::strin
   const int types = system.species.size();
 
   // Tag order: ids 1..N in order, as write_data gives them.
-  std::vector<std::size_t> order(n);
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return p.tag[a] < p.tag[b]; });
+  const std::vector<std::size_t> order = local_tag_order(p);
 
   fmt::memory_buffer buf;
   auto it = std::back_inserter(buf);

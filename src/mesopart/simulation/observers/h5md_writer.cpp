@@ -5,11 +5,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <numeric>
 
 #include <fmt/format.h>
 
 #include "mesopart/core/error.hpp"
+#include "mesopart/particles/tag_order.hpp"
 #include "mesopart/simulation/simulation.hpp"
 
 namespace fs = std::filesystem;
@@ -22,15 +22,6 @@ constexpr const char* kGroup = "particles/all";
 constexpr const char* kResumeHint =
     "resume into the output directory of the run that wrote the checkpoint, with its files as "
     "they were";
-
-/// The local particles' indices in increasing tag order: the order of every per-particle array.
-std::vector<std::size_t> tag_order(const ParticleData& p) {
-  std::vector<std::size_t> order(p.n_local());
-  std::iota(order.begin(), order.end(), std::size_t{0});
-  std::sort(order.begin(), order.end(),
-            [&](std::size_t a, std::size_t b) { return p.tag[a] < p.tag[b]; });
-  return order;
-}
 
 std::vector<double> gathered(const std::vector<Vec3>& v, const std::vector<std::size_t>& order) {
   std::vector<double> out(3 * order.size());
@@ -64,7 +55,7 @@ H5mdWriter::H5mdWriter(H5mdOptions options, bool append, bool omega)
 void H5mdWriter::resume_at(std::uint64_t frames, const std::string&) { resume_frames_ = frames; }
 
 void H5mdWriter::open_file(const System& system) {
-  const std::vector<std::size_t> order = tag_order(system.particles);
+  const std::vector<std::size_t> order = local_tag_order(system.particles);
   std::vector<std::int64_t> ids(order.size());
   for (std::size_t k = 0; k < order.size(); ++k) ids[k] = system.particles.tag[order[k]];
 
@@ -187,7 +178,7 @@ void H5mdWriter::observe(const Simulation& sim) {
   const System& system = sim.system();
   const ParticleData& p = system.particles;
   H5mdFile& f = *file_;
-  const std::vector<std::size_t> order = tag_order(p);
+  const std::vector<std::size_t> order = local_tag_order(p);
   const std::uint64_t step = system.step;
   const double time = system.time;
   const auto put = [&](std::size_t series, const std::vector<double>& v) {
