@@ -22,6 +22,8 @@
 #include "mesopart/io/toml_schema.hpp"
 #include "mesopart/simulation/config.hpp"
 #include "mesopart/simulation/config_event_driven.hpp"
+#include "mesopart/simulation/run_bounds.hpp"
+#include "mesopart/simulation/simulation.hpp"
 
 namespace mesopart::fuzz {
 
@@ -50,8 +52,14 @@ inline BuildOptions scratch_options(bool resume) {
 
 // A valid input may ask for millions of particles; building and setting those up is slow by
 // design, not a bug, and would read as a hang (under the sanitizers a few thousand particles
-// already take seconds). Inputs with a larger `count` anywhere are left out.
+// already take seconds). Inputs with a larger `count` anywhere are left out, and so is a
+// built system of more than kMaxParticles (a substrate sheet or bodies of many spheres ask
+// for them without a `count`) before it is set up.
 inline constexpr std::int64_t kMaxCount = 1000;
+inline constexpr std::size_t kMaxParticles = 5000;
+// The builders refuse what would not fit in memory; scripts/fuzz stops a target at 2048 MB of
+// RSS, and the sanitizers about double what the arrays take, so the builders are told less.
+inline constexpr double kMemoryBudgetBytes = 400e6;
 
 inline bool asks_for_too_many(const toml::node& node) {
   if (const toml::table* t = node.as_table()) {
@@ -73,6 +81,7 @@ inline bool asks_for_too_many(const toml::node& node) {
 inline bool config_input(std::string_view text) {
   // Relative particle files are looked up beside the input: in the scratch directory.
   const std::string name = (scratch_dir() / "input.toml").string();
+  cap_available_memory(kMemoryBudgetBytes);
   try {
     const TomlDocument doc = TomlDocument::from_string(text, name);
     if (asks_for_too_many(toml::parse(text))) return false;
@@ -81,6 +90,7 @@ inline bool config_input(std::string_view text) {
           build_event_driven_from_toml_string(text, name, scratch_options(false));
     } else {
       const RunConfig config = build_from_toml_string(text, name, scratch_options(false));
+      if (config.simulation->system().particles.n_local() > kMaxParticles) return false;
       config.simulation->setup();
     }
   } catch (const Error&) {

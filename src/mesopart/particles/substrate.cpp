@@ -151,10 +151,17 @@ SheetLayout plan_substrate_sheet(const Box& box, const SheetOptions& options) {
     const double usable = std::max(0.0, (hi.y - lo.y) - 2.0 * r);
     py.first += 0.5 * std::max(0.0, usable - (py.count - 1) * py.pitch);
   }
-  if (static_cast<double>(px.count) * py.count > kMaxSpheres)
-    throw Error(fmt::format("the sheet would hold {:.3g} spheres",
-                            static_cast<double>(px.count) * py.count),
-                kWhere, "use a larger spacing or a smaller region");
+  const double spheres = static_cast<double>(px.count) * py.count;
+  const double most = std::min(kMaxSpheres, options.max_spheres);
+  if (spheres > most)
+    throw Error(options.max_spheres < kMaxSpheres
+                    ? fmt::format("the sheet would hold {:.3g} spheres, but only {:.0f} fit in "
+                                  "the memory this process can allocate",
+                                  spheres, std::floor(most))
+                    : fmt::format("the sheet would hold {:.3g} spheres, more than the {:.0e} a "
+                                  "sheet may have",
+                                  spheres, kMaxSpheres),
+                kWhere, "use larger spheres, a larger spacing or a smaller region");
 
   SheetLayout layout;
   layout.columns = px.count;

@@ -25,6 +25,9 @@ struct SheetOptions {
   Lattice lattice = Lattice::hexagonal;
   /// x-y extent (lo, hi) of the sheet, z ignored; default the whole box.
   std::optional<std::pair<Vec3, Vec3>> region;
+  /// A sheet of more spheres is refused before any is placed (the TOML builder sets it from
+  /// the memory this process can allocate; never above 1e9).
+  double max_spheres = 1e9;
 };
 
 /// Where the spheres of a sheet go, and the spacings actually used.

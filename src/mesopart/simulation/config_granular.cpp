@@ -12,6 +12,7 @@
 #include "mesopart/particles/substrate.hpp"
 #include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/observers/granular_observers.hpp"
+#include "mesopart/simulation/run_bounds.hpp"
 #include "mesopart/simulation/simulation.hpp"
 
 namespace mesopart {
@@ -74,6 +75,8 @@ void add_substrates(const TomlTable& root, System& system) {
     const std::string lattice = t.optional_choice("lattice", "hexagonal", {"hexagonal", "square"});
     o.lattice = lattice == "square" ? SheetOptions::Lattice::square
                                     : SheetOptions::Lattice::hexagonal;
+    if (const std::optional<double> bytes = available_memory_bytes())
+      o.max_spheres = *bytes / memory_estimate::particles(1.0);
     try {
       add_substrate_sheet(system, o);
     } catch (const Error& e) {

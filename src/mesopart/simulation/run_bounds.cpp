@@ -34,17 +34,61 @@ std::optional<double> proc_kb(const char* path, std::string_view key) {
   return std::nullopt;
 }
 
+/// The number in a one-number file (cgroup v2 memory.max, memory.current); nullopt if the
+/// file is absent or says "max".
+std::optional<double> file_number(const std::string& path) {
+  std::ifstream in(path);
+  double value = 0;
+  if (in >> value) return value;
+  return std::nullopt;
+}
+
+/// What this process's cgroup may still charge: under cgroup v2 memory.max less
+/// memory.current of the process's own group (/proc/self/cgroup "0::/path"); under v1 the
+/// memory controller's limit less usage where a container sees its own group mounted;
+/// nullopt without a limit.
+std::optional<double> cgroup_left() {
+  const auto left = [](const std::string& limit, const std::string& usage) {
+    const std::optional<double> max = file_number(limit);
+    return max ? std::optional<double>(std::max(0.0, *max - file_number(usage).value_or(0.0)))
+               : std::nullopt;
+  };
+  std::ifstream in("/proc/self/cgroup");
+  std::string line;
+  while (std::getline(in, line)) {
+    if (line.rfind("0::", 0) != 0) continue;
+    const std::string dir = "/sys/fs/cgroup" + line.substr(3);
+    if (std::optional<double> v2 = left(dir + "/memory.max", dir + "/memory.current")) return v2;
+  }
+  return left("/sys/fs/cgroup/memory/memory.limit_in_bytes",
+              "/sys/fs/cgroup/memory/memory.usage_in_bytes");
+}
+
+std::optional<double>& memory_cap() {
+  static std::optional<double> cap;
+  return cap;
+}
+
+void take_smaller(std::optional<double>& available, std::optional<double> other) {
+  if (other) available = available ? std::min(*available, *other) : *other;
+}
+
 }  // namespace
 
 std::optional<double> available_memory_bytes() {
   std::optional<double> available = proc_kb("/proc/meminfo", "MemAvailable");
+  take_smaller(available, cgroup_left());
   rlimit limit{};
   if (getrlimit(RLIMIT_AS, &limit) == 0 && limit.rlim_cur != RLIM_INFINITY) {
     const double mapped = proc_kb("/proc/self/status", "VmSize").value_or(0.0);
-    const double left = std::max(0.0, static_cast<double>(limit.rlim_cur) - mapped);
-    available = available ? std::min(*available, left) : left;
+    take_smaller(available, std::max(0.0, static_cast<double>(limit.rlim_cur) - mapped));
   }
+  take_smaller(available, memory_cap());
   return available;
+}
+
+void cap_available_memory(std::optional<double> bytes) {
+  memory_cap() = bytes;
 }
 
 std::string format_bytes(double bytes) {
@@ -100,7 +144,7 @@ void require_memory(const TomlTable& t, std::string_view key, double count, doub
   if (!available || bytes <= *available) return;
   t.fail(key,
          fmt::format("{} = {:.0f} needs at least {} for {}, but this process can allocate only "
-                     "{} (MemAvailable in /proc/meminfo, or the ulimit -v limit)",
+                     "{} (MemAvailable in /proc/meminfo, the cgroup's memory.max, or the ulimit -v limit)",
                      t.key_path(key), count, format_bytes(bytes), what, format_bytes(*available)),
          fmt::format("use at most about {:.3g}, or run on a machine with more memory",
                      std::floor(count * *available / bytes)));

@@ -16,10 +16,17 @@ namespace mesopart {
 
 class TomlTable;
 
-/// Bytes this process may still allocate: the smaller of /proc/meminfo MemAvailable and the
-/// address-space limit (`ulimit -v`, RLIMIT_AS) less what the process maps now; nullopt when
-/// neither is known (then nothing is refused for memory).
+/// Bytes this process may still allocate: the smallest of /proc/meminfo MemAvailable, the
+/// memory limit of its cgroup (v2 memory.max less memory.current: what a batch scheduler or a
+/// container grants), the address-space limit (`ulimit -v`, RLIMIT_AS) less what the process
+/// maps now, and the cap of cap_available_memory; nullopt when none is known (then nothing is
+/// refused for memory).
 std::optional<double> available_memory_bytes();
+
+/// Caps available_memory_bytes() for the rest of the process (nullopt: no cap), for a program
+/// that embeds the builders with a budget of its own (the fuzz harness: its RSS limit, which
+/// it cannot express as RLIMIT_AS under AddressSanitizer).
+void cap_available_memory(std::optional<double> bytes);
 
 /// "512 B", "3.2 MB", "1.5 GB", "2.1e+03 TB".
 std::string format_bytes(double bytes);

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "config_test_util.hpp"
+#include "mesopart/simulation/run_bounds.hpp"
 #include "mesopart/simulation/simulation.hpp"
 
 using namespace mesopart;
@@ -441,6 +442,24 @@ TEST(ConfigGranular, SubstrateSpeciesMustBeFrozen) {
             "substrate[0].species = \"grain\": a substrate is made of fixed spheres, but species "
             "'grain' is not frozen");
   EXPECT_EQ(e.hint(), "set frozen = true in the [[species]] table of 'grain'");
+}
+
+TEST(ConfigGranular, SubstrateBeyondTheMemoryIsRefusedBeforeItIsPlaced) {
+  // 1 MB holds ~6000 particles; spheres of radius 1e-3 on the 5 x 5 base would be ~7 million.
+  struct Uncap {
+    ~Uncap() { cap_available_memory(std::nullopt); }
+  } uncap;
+  cap_available_memory(1e6);
+  const std::string text = with("species = \"base\"\nz = 0.0",
+                                "species = \"base\"\nz = 0.0\nradius = 1.0e-3");
+  const Error e = caught([&] { build_input(text); });
+  EXPECT_TRUE(std::regex_match(e.message(),
+                               std::regex("the sheet would hold 7.22e\\+06 spheres, but only "
+                                          "[0-9]+ fit in the memory this process can allocate")))
+      << e.message();
+  EXPECT_EQ(e.hint(), "use larger spheres, a larger spacing or a smaller region");
+  cap_available_memory(std::nullopt);
+  EXPECT_NO_THROW(build_input(kGrains));
 }
 
 TEST(ConfigGranular, FrozenSpeciesNeedsTheSphereIntegrator) {
