@@ -10,6 +10,7 @@
 #include "mesopart/interactions/registry.hpp"
 #include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/integrator_styles.hpp"
+#include "mesopart/simulation/pair_keys.hpp"
 
 namespace mesopart::python {
 
@@ -135,6 +136,21 @@ PYBIND11_MODULE(_mesopart, m) {
           py::dict row;
           row["name"] = std::string(s.name);
           row["summary"] = std::string(s.summary);
+          py::list keys;
+          for (const mesopart::PairKeyRow* k : mesopart::pair_keys_of(s)) {
+            py::dict key;
+            key["name"] = k->key.name;
+            key["type"] = k->boolean ? "bool" : "float";
+            if (k->boolean)
+              key["default"] = py::cast(*k->key.fallback != 0.0);
+            else
+              key["default"] = k->key.fallback ? py::cast(*k->key.fallback) : py::none();
+            key["range"] = k->key.range.describe();
+            key["meaning"] = k->key.meaning;
+            key["per_pair"] = k->field != nullptr;  // also in [[pair.coeff]]
+            keys.append(key);
+          }
+          row["keys"] = keys;
           pairs.append(row);
         }
         for (const mesopart::NormalLawRow& s : mesopart::normal_laws()) {
@@ -159,8 +175,8 @@ PYBIND11_MODULE(_mesopart, m) {
         return d;
       },
       "The styles a model may name, from the engine's own tables: [integrator] styles and the "
-      "[granular] contact laws (each with its keys: type, default, range, meaning), and the "
-      "[[pair]] styles");
+      "[granular] contact laws and the [[pair]] styles, each with its keys (type, default, range, "
+      "meaning; for pair styles also per_pair: the key may be given per species pair)");
   bind_simulation(m);
   bind_event_driven(m);
   bind_analysis(m);

@@ -204,7 +204,13 @@ def test_styles_come_from_the_engines_tables(tmp_path):
     assert keys["tau"]["default"] is None and keys["tau"]["range"] == "must be > 0"
     dpd_vv = next(r for r in s["integrator"] if r["name"] == "dpd_vv")
     assert dpd_vv["keys"][0]["name"] == "lambda" and dpd_vv["keys"][0]["default"] == 0.65
-    assert "dpd" in [r["name"] for r in s["pair"]]
+    dpd = next(r for r in s["pair"] if r["name"] == "dpd")
+    keys = {k["name"]: k for k in dpd["keys"]}
+    assert set(keys) == {"a", "gamma", "cutoff", "kT", "exponent"}
+    assert keys["kT"]["default"] == 1.0 and not keys["kT"]["per_pair"]
+    assert keys["a"]["range"] == "must be >= 0" and keys["a"]["per_pair"]
+    lj = {k["name"]: k for k in next(r for r in s["pair"] if r["name"] == "lj")["keys"]}
+    assert lj["shift"]["type"] == "bool" and lj["shift"]["default"] is True and "n" not in lj
     hooke = next(r for r in s["granular.normal"] if r["name"] == "hooke")
     assert hooke["keys"][0]["name"] == "kn" and hooke["default_tangential"] == "linear"
     assert [r["name"] for r in s["granular.tangential"]] == ["none", "linear", "mindlin"]

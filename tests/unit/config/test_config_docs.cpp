@@ -12,6 +12,7 @@
 #include "mesopart/simulation/config_event_driven.hpp"
 #include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/integrator_styles.hpp"
+#include "mesopart/simulation/pair_keys.hpp"
 
 using namespace mesopart;
 using namespace mesopart::config_test;
@@ -100,6 +101,42 @@ TEST(ConfigDocs, EveryIntegratorStyleAndKeyIsInTheReference) {
     for (const IntegratorKey& key : style.keys)
       EXPECT_NE(section.find("| `" + key.name + "`"), std::string::npos)
           << style.name << ": " << key.name;
+  }
+}
+
+/// The line of the first Markdown table row in `text` from `from` on that starts "| `key`".
+static std::string table_row(const std::string& text, const std::string& key,
+                             std::size_t from = 0) {
+  const auto at = text.find("\n| `" + key + "`", from);
+  if (at == std::string::npos) return {};
+  return text.substr(at + 1, text.find('\n', at + 1) - at - 1);
+}
+
+TEST(ConfigDocs, EveryPairStyleAndKeyIsInTheReferenceWithItsRange) {
+  const std::string section = reference_section("## `[[pair]]`");
+  ASSERT_FALSE(section.empty());
+  for (const PairStyle& style : pair_styles())
+    EXPECT_NE(section.find("`\"" + std::string(style.name) + "\"`"), std::string::npos)
+        << style.name;
+  const auto coeff = section.find("### Explicit pairs: `[[pair.coeff]]`");
+  ASSERT_NE(coeff, std::string::npos);
+  for (const PairKeyRow& row : pair_keys()) {
+    // The [[pair]] table gives each key with the range the reader enforces ("must be > 0" is
+    // written `> 0`, "must be in [1, 200]" `[1, 200]`).
+    const std::string line = table_row(section, row.key.name);
+    ASSERT_FALSE(line.empty()) << row.key.name;
+    std::string range = row.key.range.describe();
+    for (const std::string prefix : {"must be in ", "must be "})
+      if (range.rfind(prefix, 0) == 0) {
+        range = range.substr(prefix.size());
+        break;
+      }
+    if (!range.empty()) {
+      EXPECT_NE(line.find("`" + range + "`"), std::string::npos) << line;
+    }
+    // A per-pair key is in the [[pair.coeff]] table too; a whole-table key is not.
+    EXPECT_EQ(!table_row(section, row.key.name, coeff).empty(), row.field != nullptr)
+        << row.key.name;
   }
 }
 
