@@ -1,0 +1,62 @@
+"""Ctrl-C during Simulation.run(): the run stops within a fraction of a second, writes a
+checkpoint of the step it reached and raises KeyboardInterrupt; the checkpoint resumes to the
+same trajectory as a run that was never interrupted. The run is a child process that gets a
+real SIGINT, as a notebook kernel or a terminal sends it."""
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+import mesopart
+
+CHILD = r"""
+import sys, mesopart
+sim = mesopart.Simulation.from_toml(sys.argv[1], output_dir=sys.argv[2])
+sim.add_callback(lambda s: print("running", flush=True) if s.step == 200 else None, 100)
+try:
+    sim.run(10**9)
+except KeyboardInterrupt:
+    print("interrupted", sim.step, flush=True)
+    sys.exit(0)
+sys.exit(3)
+"""
+
+
+def by_tag(sim, name):
+    return getattr(sim, name)[np.argsort(sim.tags)].copy()
+
+
+def test_ctrl_c_checkpoints_the_step_reached_and_resumes(tmp_path, example):
+    toml = example("soft_spheres.toml")
+    out = str(tmp_path / "interrupted")
+    child = subprocess.Popen([sys.executable, "-c", CHILD, toml, out], stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True, env=os.environ.copy())
+    try:
+        assert child.stdout.readline().strip() == "running", child.stderr.read()
+        sent = time.monotonic()
+        child.send_signal(signal.SIGINT)
+        line = child.stdout.readline().split()
+        stopped = time.monotonic() - sent
+        assert child.wait(timeout=30) == 0, child.stderr.read()
+    finally:
+        if child.poll() is None:
+            child.kill()
+    assert line[0] == "interrupted", line
+    step = int(line[1])
+    assert step > 200, step
+    # 0.1 s between checks, plus writing the checkpoint; generous for a loaded CI machine.
+    assert stopped < 5.0, stopped
+    # [output.checkpoint] file = "soft_spheres.ckpt": the checkpoint of the step reached.
+    ckpt = os.path.join(out, "soft_spheres.ckpt")
+    assert os.path.exists(ckpt), os.listdir(out)
+
+    resumed = mesopart.Simulation.from_toml(toml, output_dir=out, resume=ckpt)
+    assert resumed.step == step
+    resumed.run(50)
+    straight = mesopart.Simulation.from_toml(toml, output_dir=str(tmp_path / "straight"))
+    straight.run(step + 50)
+    assert np.array_equal(by_tag(resumed, "positions"), by_tag(straight, "positions"))
+    assert np.array_equal(by_tag(resumed, "velocities"), by_tag(straight, "velocities"))
