@@ -8,9 +8,11 @@
 #include <new>
 
 #include "commands.hpp"
+#include "openmp_waits.hpp"
 #include "mesopart/core/error.hpp"
 
 int main(int argc, char** argv) {
+  mesopart::cli::default_openmp_spin_count(argv);
   CLI::App app{"mesopart: dynamics of mesoscopic particles (soft spheres, DPD, grains, rigid "
                "bodies)",
                "mesopart"};

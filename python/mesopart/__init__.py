@@ -8,9 +8,18 @@
 The model is the TOML input's (docs/input-reference.md); Simulation.from_dict builds it from a
 dict with the same keys, and takes the particles from NumPy arrays. docs/python.md has the rest.
 """
-from ._mesopart import Error, EventDriven, __version__, analysis, styles
-from ._mesopart import Simulation as _Simulation
-from .toml_text import to_toml
+import os as _os
+
+# OpenMP threads that spin 0.3 ms before sleeping (libgomp's default) take the cores of the
+# working threads on a busy machine: 10,000 spins, as `mesopart run` sets (docs/performance.md,
+# "Threads on a busy machine"). libgomp reads it when it is loaded, i.e. by the import below,
+# unless something imported earlier loaded it; a user's own setting is kept.
+if "OMP_WAIT_POLICY" not in _os.environ:
+    _os.environ.setdefault("GOMP_SPINCOUNT", "10000")
+
+from ._mesopart import Error, EventDriven, __version__, analysis, styles  # noqa: E402
+from ._mesopart import Simulation as _Simulation  # noqa: E402
+from .toml_text import to_toml  # noqa: E402
 
 __all__ = ["Simulation", "EventDriven", "Error", "analysis", "styles", "to_toml", "from_dict",
            "__version__"]
