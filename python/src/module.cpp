@@ -10,6 +10,7 @@
 #include "mesopart/interactions/registry.hpp"
 #include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/integrator_styles.hpp"
+#include "mesopart/simulation/observer_tables.hpp"
 
 namespace mesopart::python {
 
@@ -113,8 +114,18 @@ PYBIND11_MODULE(_mesopart, m) {
           for (const mesopart::StyleKey& k : keys) {
             py::dict key;
             key["name"] = k.name;
-            key["type"] = k.integer ? "integer" : "float";
-            key["default"] = k.fallback ? py::cast(*k.fallback) : py::none();
+            key["type"] = k.type_name();
+            // A number (an int for an integer key, so it goes back into a model as one); a
+            // bool; a string, a choice, or what a computed default is; or None: required.
+            if (k.fallback)
+              key["default"] =
+                  k.integer ? py::cast(static_cast<long long>(*k.fallback)) : py::cast(*k.fallback);
+            else if (k.type == "bool")
+              key["default"] = k.default_text == "true";
+            else if (!k.type.empty() || !k.default_text.empty())
+              key["default"] = k.default_text;
+            else
+              key["default"] = py::none();
             key["range"] = k.range.describe();
             key["meaning"] = k.meaning;
             out.append(key);
@@ -156,6 +167,22 @@ PYBIND11_MODULE(_mesopart, m) {
         d["pair"] = pairs;
         d["granular.normal"] = normal;
         d["granular.tangential"] = tangential;
+        const auto observers_of = [&](const std::vector<mesopart::ObserverRow>& rows) {
+          static const char* const families[] = {"particles", "granular", "bodies"};
+          py::list out;
+          for (const mesopart::ObserverRow& r : rows) {
+            py::dict row;
+            row["name"] = std::string(r.name());
+            row["table"] = r.path;
+            row["summary"] = r.summary;
+            row["family"] = families[static_cast<int>(r.family)];
+            row["keys"] = keys_of(r.keys);
+            out.append(row);
+          }
+          return out;
+        };
+        d["output"] = observers_of(mesopart::output_rows());
+        d["analysis"] = observers_of(mesopart::analysis_rows());
         return d;
       },
       "The styles a model may name, from the engine's own tables: [integrator] styles and the "

@@ -217,3 +217,39 @@ def test_styles_come_from_the_engines_tables(tmp_path):
         m = dict(model(steps=2), integrator=integrator)
         sim = mesopart.Simulation.from_dict(m, particles=arrays(), output_dir=str(tmp_path))
         assert sim.run() == 2, row["name"]
+
+
+def test_observer_tables_come_from_the_engines_rows(tmp_path):
+    s = mesopart.styles()
+    outputs = {r["name"]: r for r in s["output"]}
+    # The order the reader adds them in (files and checkpoints depend on it).
+    assert [r["name"] for r in s["output"]][:4] == ["thermo", "trajectory", "vtk", "h5md"]
+    assert [r["name"] for r in s["analysis"]] == [
+        "rdf", "msd", "granular", "body_rdf", "body_msd", "order", "fibre_network"]
+    assert outputs["walls"]["table"] == "output.walls" and outputs["walls"]["family"] == "granular"
+    thermo = {k["name"]: k for k in outputs["thermo"]["keys"]}
+    assert thermo["file"]["type"] == "string" and thermo["file"]["default"] == "thermo.csv"
+    assert thermo["every"]["type"] == "integer" and thermo["every"]["default"] == 100
+    h5md = {k["name"]: k for k in outputs["h5md"]["keys"]}
+    assert h5md["compression"]["range"] == "must be in [0, 9]"
+    assert h5md["velocity"]["type"] == "bool" and h5md["velocity"]["default"] is True
+    progress = outputs["progress"]["keys"][0]
+    assert progress["name"] == "every" and progress["default"] == "max(1, steps/100)"
+    for row in s["analysis"]:
+        every = next(k for k in row["keys"] if k["name"] == "every")
+        assert every["default"] == 100 and every["range"] == "must be > 0", row["name"]
+    # Every table of plain particles builds and runs with its listed numeric and bool defaults
+    # written out (but the keys of trajectory format "dlpoly_history" only).
+    for family, rows in (("output", s["output"]), ("analysis", s["analysis"])):
+        for row in rows:
+            if row["family"] != "particles":
+                continue
+            table = {k["name"]: k["default"] for k in row["keys"]
+                     if k["type"] in ("integer", "float", "bool")
+                     and isinstance(k["default"], (bool, int, float))
+                     and not k["meaning"].startswith("dlpoly_history only")}
+            m = model(steps=2)
+            m[family] = {row["name"]: table}
+            out = tmp_path / row["name"]
+            sim = mesopart.Simulation.from_dict(m, particles=arrays(), output_dir=str(out))
+            assert sim.run() == 2, row["table"]

@@ -1,4 +1,6 @@
 #include "mesopart/simulation/config_body_analysis.hpp"
+
+#include "mesopart/simulation/config_granular.hpp"
 #include "mesopart/simulation/config_util.hpp"
 
 #include <fmt/format.h>
@@ -72,15 +74,19 @@ int first_selected_type(const BodyData& bodies, const std::vector<std::string>& 
   return static_cast<int>(it - bodies.type_names.begin());
 }
 
-void read_body_rdf(const TomlTable& t, const fs::path& out_dir, Simulation& sim) {
+}  // namespace
+
+void read_body_rdf(const TomlTable& t, const ObserverRow& row, ObserverContext& c) {
+  Simulation& sim = c.sim;
+  const fs::path& out_dir = c.directory;
   const System& system = sim.system();
   require_bodies(t, system.bodies);
   BodyRdfSettings settings;
-  settings.every = t.optional<std::uint64_t>("every", 100, Range::positive());
-  settings.start = t.optional<std::uint64_t>("start", 0);
-  settings.bins = t.optional<int>("bins", 200, Range::closed(1, 1e6));
+  settings.every = read_key<std::uint64_t>(t, row.key("every"));
+  settings.start = read_key<std::uint64_t>(t, row.key("start"));
+  settings.bins = read_key<int>(t, row.key("bins"));
   settings.types = read_types(t, system.bodies);
-  settings.length = t.find<double>("length", Range::positive());
+  settings.length = find_key<double>(t, row.key("length"));
   const auto first_type =
       static_cast<std::size_t>(first_selected_type(system.bodies, settings.types));
   const double length = settings.length.value_or(system.bodies.type_length[first_type]);
@@ -93,27 +99,29 @@ void read_body_rdf(const TomlTable& t, const fs::path& out_dir, Simulation& sim)
     if (system.box.periodic(d)) half_box = std::min(half_box, 0.5 * system.box.length(d));
   // r_max is in units of `length`, as the CSV's r column.
   const double r_max_limit = half_box / length;
-  const auto r_max = t.find<double>("r_max", Range::open_closed(0.0, r_max_limit));
+  const auto r_max = t.find<double>("r_max", capped_at(row.key("r_max").range, r_max_limit));
   if (!r_max && !std::isfinite(half_box))
     t.fail("r_max", fmt::format("{} is required when no axis is periodic", t.key_path("r_max")));
   settings.r_max = r_max.value_or(r_max_limit);
-  const std::string file = t.optional<std::string>("file", "body_rdf.csv");
+  const std::string file = read_key<std::string>(t, row.key("file"));
   sim.add_observer(
       std::make_unique<BodyRdfObserver>(output_path(out_dir, file), system.bodies, settings));
   t.finish();
 }
 
-void read_body_msd(const TomlTable& t, const fs::path& out_dir, Simulation& sim) {
+void read_body_msd(const TomlTable& t, const ObserverRow& row, ObserverContext& c) {
+  Simulation& sim = c.sim;
+  const fs::path& out_dir = c.directory;
   const System& system = sim.system();
   require_bodies(t, system.bodies);
   BodyMsdSettings settings;
-  settings.every = t.optional<std::uint64_t>("every", 100, Range::positive());
-  settings.start = t.optional<std::uint64_t>("start", 0);
+  settings.every = read_key<std::uint64_t>(t, row.key("every"));
+  settings.start = read_key<std::uint64_t>(t, row.key("start"));
   settings.types = read_types(t, system.bodies);
-  settings.remove_drift = t.optional<bool>("remove_drift", true);
-  const std::string file = t.optional<std::string>("file", "body_msd.csv");
-  const auto fit_start = t.find<double>("fit_start", Range::non_negative());
-  const auto fit_end = t.find<double>("fit_end", Range::positive());
+  settings.remove_drift = read_key<bool>(t, row.key("remove_drift"));
+  const std::string file = read_key<std::string>(t, row.key("file"));
+  const auto fit_start = find_key<double>(t, row.key("fit_start"));
+  const auto fit_end = find_key<double>(t, row.key("fit_end"));
   if (fit_start || fit_end) {
     if (!fit_start)
       t.fail("fit_end",
@@ -125,8 +133,7 @@ void read_body_msd(const TomlTable& t, const fs::path& out_dir, Simulation& sim)
       t.fail("fit_end", fmt::format("{} = {} is out of range: must be > fit_start = {}",
                                     t.key_path("fit_end"), *fit_end, *fit_start));
     settings.fit = MsdFitWindow{*fit_start, *fit_end};
-    settings.fit_path =
-        output_path(out_dir, t.optional<std::string>("fit_file", "body_msd_fit.csv"));
+    settings.fit_path = output_path(out_dir, read_key<std::string>(t, row.key("fit_file")));
   } else {
     t.forbid("fit_file", "it is used only with fit_start and fit_end");
   }
@@ -135,42 +142,45 @@ void read_body_msd(const TomlTable& t, const fs::path& out_dir, Simulation& sim)
   t.finish();
 }
 
-void read_order(const TomlTable& t, const fs::path& out_dir, bool append, Simulation& sim) {
+void read_order(const TomlTable& t, const ObserverRow& row, ObserverContext& c) {
+  Simulation& sim = c.sim;
   const System& system = sim.system();
   require_bodies(t, system.bodies);
   OrderSettings settings;
-  settings.every = t.optional<std::uint64_t>("every", 100, Range::positive());
-  settings.start = t.optional<std::uint64_t>("start", 0);
+  settings.every = read_key<std::uint64_t>(t, row.key("every"));
+  settings.start = read_key<std::uint64_t>(t, row.key("start"));
   settings.types = read_types(t, system.bodies);
-  const std::string axis = t.optional_choice("axis", "z", {"x", "y", "z"});
+  const std::string axis = read_choice(t, row.key("axis"), {"x", "y", "z"});
   settings.axis = axis[0] - 'x';
-  const std::string file = t.optional<std::string>("file", "order.csv");
-  sim.add_observer(
-      std::make_unique<OrderObserver>(output_path(out_dir, file), append, system.bodies, settings));
+  const std::string file = read_key<std::string>(t, row.key("file"));
+  sim.add_observer(std::make_unique<OrderObserver>(output_path(c.directory, file), c.append,
+                                                   system.bodies, settings));
   t.finish();
 }
 
-void read_fibre_network(const TomlTable& t, const fs::path& out_dir, bool append,
-                        Simulation& sim) {
+void read_fibre_network(const TomlTable& t, const ObserverRow& row, ObserverContext& c) {
+  Simulation& sim = c.sim;
   const System& system = sim.system();
   require_bodies(t, system.bodies);
   FibreNetworkSettings settings;
-  settings.every = t.optional<std::uint64_t>("every", 100, Range::positive());
-  settings.start = t.optional<std::uint64_t>("start", 0);
+  settings.every = read_key<std::uint64_t>(t, row.key("every"));
+  settings.start = read_key<std::uint64_t>(t, row.key("start"));
   settings.types = read_types(t, system.bodies);
   FibreNetworkTableSettings& table = settings.table;
-  table.delta = t.optional<double>("delta", 0.0, Range::non_negative());
-  table.conductance = t.optional<bool>("conductance", true);
-  const std::string axis = t.optional_choice("axis", "z", {"x", "y", "z"});
+  table.delta = read_key<double>(t, row.key("delta"));
+  table.conductance = read_key<bool>(t, row.key("conductance"));
+  const std::string axis = read_choice(t, row.key("axis"), {"x", "y", "z"});
   table.axis = axis[0] - 'x';
   if (table.conductance) {
-    const std::string law = t.optional_choice("resistance", "constant", {"constant", "tunnelling"});
-    const double r0 = t.optional<double>("r0", 1.0, Range::positive());
+    const std::string law = read_choice(t, row.key("resistance"), {"constant", "tunnelling"});
+    const double r0 = read_key<double>(t, row.key("r0"));
     double xi = 1.0;
-    if (law == "tunnelling")
-      xi = t.required<double>("xi", Range::positive());
-    else
+    if (law == "tunnelling") {
+      const StyleKey& xi_key = row.key("xi");
+      xi = t.required<double>(xi_key.name, xi_key.range);
+    } else {
       t.forbid("xi", "it is the tunnelling length: used only with resistance = \"tunnelling\"");
+    }
     table.resistor = resistor_model_from_names(law, r0, xi, t.path());
   } else {
     for (const char* key : {"resistance", "r0", "xi"})
@@ -190,21 +200,17 @@ void read_fibre_network(const TomlTable& t, const fs::path& out_dir, bool append
                : (t.has("types") ? "types" : "every"),
            e.message(), e.hint());
   }
-  const std::string file = t.optional<std::string>("file", "fibre_network.csv");
-  sim.add_observer(std::make_unique<FibreNetworkObserver>(output_path(out_dir, file), append,
+  const std::string file = read_key<std::string>(t, row.key("file"));
+  sim.add_observer(std::make_unique<FibreNetworkObserver>(output_path(c.directory, file), c.append,
                                                           system.bodies, settings));
   t.finish();
 }
 
-}  // namespace
-
 void read_body_analysis(const TomlTable& analysis, const fs::path& out_dir, bool append,
                         Simulation& sim) {
-  if (const TomlTable t = analysis.table("body_rdf"); t.present()) read_body_rdf(t, out_dir, sim);
-  if (const TomlTable t = analysis.table("body_msd"); t.present()) read_body_msd(t, out_dir, sim);
-  if (const TomlTable t = analysis.table("order"); t.present()) read_order(t, out_dir, append, sim);
-  if (const TomlTable t = analysis.table("fibre_network"); t.present())
-    read_fibre_network(t, out_dir, append, sim);
+  const GranularParts none;
+  ObserverContext c{.sim = sim, .directory = out_dir, .append = append, .granular = &none};
+  read_observer_rows(analysis_rows(), analysis, c, ObserverFamily::bodies);
 }
 
 }  // namespace mesopart

@@ -198,55 +198,52 @@ GranularParts read_granular(const TomlTable& root, const System& system,
   return parts;
 }
 
-void read_granular_outputs(const TomlTable& output, const fs::path& dir, bool append,
-                           const GranularParts& parts, Simulation& sim) {
-  const TomlTable w = output.table("walls");
-  if (w.present()) {
-    if (!parts.walls) w.fail("every", "[output.walls] needs at least one [[wall]]");
-    const auto every = w.optional<std::uint64_t>("every", 100);
-    const std::string file = w.optional<std::string>("file", "walls.csv");
-    if (every > 0)
-      sim.add_observer(
-          std::make_unique<WallWriter>(output_file(dir, file), every, append, *parts.walls));
-    w.finish();
-  }
-  const TomlTable s = output.table("substrates");
-  if (s.present()) {
-    std::vector<int> frozen;
-    for (int k = 0; k < sim.system().species.size(); ++k)
-      if (sim.system().species[k].frozen) frozen.push_back(k);
-    if (frozen.empty()) s.fail("every", "[output.substrates] needs a frozen species");
-    const auto every = s.optional<std::uint64_t>("every", 100);
-    const std::string file = s.optional<std::string>("file", "substrates.csv");
-    if (every > 0)
-      sim.add_observer(std::make_unique<SubstrateWriter>(output_file(dir, file), every, append,
-                                                         frozen, parts.gravity));
-    s.finish();
-  }
-  const TomlTable c = output.table("contacts");
-  if (c.present()) {
-    if (!parts.pair) c.fail("every", "[output.contacts] needs a [granular] contact law");
-    const auto every = c.optional<std::uint64_t>("every", 1000);
-    const std::string file = c.optional<std::string>("file", "contacts.csv");
-    if (every > 0)
-      sim.add_observer(std::make_unique<ContactWriter>(output_file(dir, file), every, append,
-                                                       parts.pair, parts.walls));
-    c.finish();
-  }
+void read_walls_output(const TomlTable& w, const ObserverRow& row, ObserverContext& c) {
+  const GranularParts& parts = *c.granular;
+  if (!parts.walls) w.fail("every", "[output.walls] needs at least one [[wall]]");
+  const auto every = read_key<std::uint64_t>(w, row.key("every"));
+  const std::string file = read_key<std::string>(w, row.key("file"));
+  if (every > 0)
+    c.sim.add_observer(std::make_unique<WallWriter>(output_file(c.directory, file), every, c.append,
+                                                    *parts.walls));
+  w.finish();
 }
 
-void read_granular_analysis(const TomlTable& analysis, const fs::path& dir, bool append,
-                            const GranularParts& parts, Simulation& sim) {
-  const TomlTable t = analysis.table("granular");
-  if (!t.present()) return;
-  const System& system = sim.system();
-  const auto every = t.optional<std::uint64_t>("every", 100, Range::positive());
-  const std::string file = t.optional<std::string>("file", "granular.csv");
-  const std::string histogram = t.optional<std::string>("histogram_file", "");
+void read_substrates_output(const TomlTable& s, const ObserverRow& row, ObserverContext& c) {
+  Simulation& sim = c.sim;
+  std::vector<int> frozen;
+  for (int k = 0; k < sim.system().species.size(); ++k)
+    if (sim.system().species[k].frozen) frozen.push_back(k);
+  if (frozen.empty()) s.fail("every", "[output.substrates] needs a frozen species");
+  const auto every = read_key<std::uint64_t>(s, row.key("every"));
+  const std::string file = read_key<std::string>(s, row.key("file"));
+  if (every > 0)
+    sim.add_observer(std::make_unique<SubstrateWriter>(output_file(c.directory, file), every,
+                                                       c.append, frozen, c.granular->gravity));
+  s.finish();
+}
+
+void read_contacts_output(const TomlTable& t, const ObserverRow& row, ObserverContext& c) {
+  const GranularParts& parts = *c.granular;
+  if (!parts.pair) t.fail("every", "[output.contacts] needs a [granular] contact law");
+  const auto every = read_key<std::uint64_t>(t, row.key("every"));
+  const std::string file = read_key<std::string>(t, row.key("file"));
+  if (every > 0)
+    c.sim.add_observer(std::make_unique<ContactWriter>(output_file(c.directory, file), every,
+                                                       c.append, parts.pair, parts.walls));
+  t.finish();
+}
+
+void read_granular_stats(const TomlTable& t, const ObserverRow& row, ObserverContext& c) {
+  const System& system = c.sim.system();
+  const fs::path& dir = c.directory;
+  const auto every = read_key<std::uint64_t>(t, row.key("every"));
+  const std::string file = read_key<std::string>(t, row.key("file"));
+  const std::string histogram = read_key<std::string>(t, row.key("histogram_file"));
   PackingOptions packing;
   CoordinationOptions coordination;
-  const auto lo = t.find<Vec3>("region_lo");
-  const auto hi = t.find<Vec3>("region_hi");
+  const auto lo = find_key<Vec3>(t, row.key("region_lo"));
+  const auto hi = find_key<Vec3>(t, row.key("region_hi"));
   if (lo.has_value() != hi.has_value())
     t.fail(lo ? "region_lo" : "region_hi",
            fmt::format("{} and {} go together", t.key_path("region_lo"), t.key_path("region_hi")));
@@ -269,13 +266,11 @@ void read_granular_analysis(const TomlTable& analysis, const fs::path& dir, bool
       coordination.count_species[static_cast<std::size_t>(k)] = false;
       coordination.exclude_partner_species[static_cast<std::size_t>(k)] = true;
     }
-  coordination.rattler_threshold =
-      t.optional<int>("rattler_threshold", coordination.rattler_threshold, Range::closed(1, 12));
-  coordination.contact_tolerance =
-      t.optional<double>("contact_tolerance", 0.0, Range::non_negative());
-  sim.add_observer(std::make_unique<GranularStatsWriter>(
+  coordination.rattler_threshold = read_key<int>(t, row.key("rattler_threshold"));
+  coordination.contact_tolerance = read_key<double>(t, row.key("contact_tolerance"));
+  c.sim.add_observer(std::make_unique<GranularStatsWriter>(
       output_file(dir, file), histogram.empty() ? std::string{} : output_file(dir, histogram),
-      every, append, packing, coordination, parts.walls));
+      every, c.append, packing, coordination, c.granular->walls));
   t.finish();
 }
 

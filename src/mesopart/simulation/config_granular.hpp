@@ -11,6 +11,7 @@
 #include "mesopart/interactions/interaction.hpp"
 #include "mesopart/io/toml_schema.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/observer_tables.hpp"
 
 namespace mesopart {
 
@@ -33,11 +34,11 @@ void add_substrates(const TomlTable& root, System& system);
 GranularParts read_granular(const TomlTable& root, const System& system,
                             std::vector<std::unique_ptr<Interaction>>& out);
 
-/// [output.walls], [output.substrates], [output.contacts] from the [output] table.
-void read_granular_outputs(const TomlTable& output, const std::filesystem::path& dir,
-                           bool append, const GranularParts& parts, Simulation& sim);
-/// [analysis.granular] from the [analysis] table.
-void read_granular_analysis(const TomlTable& analysis, const std::filesystem::path& dir,
-                            bool append, const GranularParts& parts, Simulation& sim);
+// The readers of the granular rows of observer_tables: [output.walls], [output.substrates],
+// [output.contacts] and [analysis.granular] (each refused without what it observes).
+void read_walls_output(const TomlTable& t, const ObserverRow& row, ObserverContext& c);
+void read_substrates_output(const TomlTable& t, const ObserverRow& row, ObserverContext& c);
+void read_contacts_output(const TomlTable& t, const ObserverRow& row, ObserverContext& c);
+void read_granular_stats(const TomlTable& t, const ObserverRow& row, ObserverContext& c);
 
 }  // namespace mesopart

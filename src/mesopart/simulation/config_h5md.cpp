@@ -9,21 +9,18 @@
 
 namespace mesopart {
 
-void read_h5md_output(const TomlTable& output, const std::filesystem::path& dir, bool append,
-                      bool rotating, Simulation& sim) {
-  const TomlTable t = output.table("h5md");
-  if (!t.present()) return;
+void read_h5md(const TomlTable& t, const ObserverRow& row, ObserverContext& c) {
   H5mdOptions o;
-  o.path = config_detail::output_path(dir, t.optional<std::string>("file", "trajectory.h5"));
-  o.every = t.optional<std::uint64_t>("every", 1000);
-  o.velocity = t.optional<bool>("velocity", true);
-  o.force = t.optional<bool>("force", false);
-  o.compression = t.optional<int>("compression", 0, Range::closed(0, 9));
-  o.author = t.optional<std::string>("author", "unknown");
-  o.email = t.optional<std::string>("email", "");
+  o.path = config_detail::output_path(c.directory, read_key<std::string>(t, row.key("file")));
+  o.every = read_key<std::uint64_t>(t, row.key("every"));
+  o.velocity = read_key<bool>(t, row.key("velocity"));
+  o.force = read_key<bool>(t, row.key("force"));
+  o.compression = read_key<int>(t, row.key("compression"));
+  o.author = read_key<std::string>(t, row.key("author"));
+  o.email = read_key<std::string>(t, row.key("email"));
   if (o.every > 0) {
     try {
-      sim.add_observer(std::make_unique<H5mdWriter>(std::move(o), append, rotating));
+      c.sim.add_observer(std::make_unique<H5mdWriter>(std::move(o), c.append, c.rotating));
     } catch (const Error& e) {
       t.fail("file", e.message(), e.hint());
     }

@@ -1,16 +1,12 @@
 // [output.h5md]: reads the table and adds the H5MD writer (simulation/observers/h5md_writer).
-// Internal to the TOML builder (config.cpp).
+// The reader of its row in observer_tables; internal to the TOML builder.
 #pragma once
-#include <filesystem>
+#include "mesopart/simulation/observer_tables.hpp"
 
 namespace mesopart {
 
-class TomlTable;
-class Simulation;
-
-/// The [output.h5md] table of `output`, when present: files go to `dir`; `append`: a resume;
-/// `rotating`: the particles turn, so frames carry omega.
-void read_h5md_output(const TomlTable& output, const std::filesystem::path& dir, bool append,
-                      bool rotating, Simulation& sim);
+/// The [output.h5md] table `t` (present): files go to `c.directory`; `c.append`: a resume;
+/// `c.rotating`: the particles turn, so frames carry omega.
+void read_h5md(const TomlTable& t, const ObserverRow& row, ObserverContext& c);
 
 }  // namespace mesopart

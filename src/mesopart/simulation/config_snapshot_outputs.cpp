@@ -13,13 +13,24 @@
 
 namespace mesopart {
 
-DlpolyNames read_dlpoly_names(const TomlTable& table, const System& system) {
-  const std::string names = table.optional_choice("names", "element", {"element", "species"});
+DlpolyNames read_dlpoly_names(const TomlTable& table, const StyleKey& key, const System& system) {
+  const std::string names = read_choice(table, key, {"element", "species"});
   try {
     return dlpoly_names(system, names == "species");
   } catch (const Error& e) {
-    table.fail("names", e.message(), e.hint());
+    table.fail(key.name, e.message(), e.hint());
   }
+}
+
+std::int64_t read_levcfg(const TomlTable& table, const StyleKey& key) {
+  // Read unchecked and checked here, for a message that says what each level holds.
+  const auto levcfg =
+      table.optional<std::int64_t>(key.name, static_cast<std::int64_t>(*key.fallback));
+  if (!key.range.contains(static_cast<double>(levcfg)))
+    table.fail(key.name, fmt::format("levcfg = {}: 0 (positions), 1 (and velocities) or 2 "
+                                     "(and forces)",
+                                     levcfg));
+  return levcfg;
 }
 
 void check_dlpoly_cell(const TomlTable& table, const char* key, const System& system) {
@@ -38,54 +49,47 @@ std::string title(const System& system, const char* what) {
 
 }  // namespace
 
-void read_snapshot_outputs(const TomlTable& output, const std::filesystem::path& dir,
-                           bool rotating, Simulation& sim) {
-  const System& system = sim.system();
-  const TomlTable config = output.table("dlpoly_config");
-  if (config.present()) {
-    const std::string file = config.optional<std::string>("file", "REVCON");
-    const auto every = config.optional<std::uint64_t>("every", 0);
-    const auto levcfg = config.optional<std::int64_t>("levcfg", 1);
-    if (levcfg < 0 || levcfg > 2)
-      config.fail("levcfg", fmt::format("levcfg = {}: 0 (positions), 1 (and velocities) or 2 "
-                                        "(and forces)",
-                                        levcfg));
-    DlpolyNames names = read_dlpoly_names(config, system);
-    check_dlpoly_cell(config, "file", system);
-    config.finish();
-    const int level = static_cast<int>(levcfg);
-    sim.add_observer(std::make_unique<SnapshotWriter>(
-        "dlpoly_config", config_detail::output_path(dir, file), every,
-        [names = std::move(names), level](std::ostream& out, const System& s) {
-          write_dlpoly_config(out, s, names, level, title(s, "REVCON"));
-        }));
-  }
+void read_dlpoly_config(const TomlTable& config, const ObserverRow& row, ObserverContext& c) {
+  const System& system = c.sim.system();
+  const std::string file = read_key<std::string>(config, row.key("file"));
+  const auto every = read_key<std::uint64_t>(config, row.key("every"));
+  const std::int64_t levcfg = read_levcfg(config, row.key("levcfg"));
+  DlpolyNames names = read_dlpoly_names(config, row.key("names"), system);
+  check_dlpoly_cell(config, "file", system);
+  config.finish();
+  const int level = static_cast<int>(levcfg);
+  c.sim.add_observer(std::make_unique<SnapshotWriter>(
+      "dlpoly_config", config_detail::output_path(c.directory, file), every,
+      [names = std::move(names), level](std::ostream& out, const System& s) {
+        write_dlpoly_config(out, s, names, level, title(s, "REVCON"));
+      }));
+}
 
-  const TomlTable data = output.table("lammps_data");
-  if (data.present()) {
-    const std::string file = data.optional<std::string>("file", "final.data");
-    const auto every = data.optional<std::uint64_t>("every", 0);
-    const std::string style =
-        data.optional_choice("atom_style", rotating ? "sphere" : "atomic", {"atomic", "sphere"});
-    if (style == "atomic")
-      try {
-        std::ostringstream probe;
-        write_lammps_data(probe, system, style, "");
-      } catch (const Error& e) {
-        data.fail("atom_style", e.message(), e.hint());
-      }
-    if (!system.bodies.empty())
-      data.fail("file",
-                "a LAMMPS data file written by mesopart holds no rigid bodies (they would be "
-                "lost)",
-                "keep the run's checkpoint, or its extxyz trajectory (the body column)");
-    data.finish();
-    sim.add_observer(std::make_unique<SnapshotWriter>(
-        "lammps_data", config_detail::output_path(dir, file), every,
-        [style](std::ostream& out, const System& s) {
-          write_lammps_data(out, s, style, title(s, "data file") + ", atom_style " + style);
-        }));
+void read_lammps_data(const TomlTable& data, const ObserverRow& row, ObserverContext& c) {
+  const System& system = c.sim.system();
+  const std::string file = read_key<std::string>(data, row.key("file"));
+  const auto every = read_key<std::uint64_t>(data, row.key("every"));
+  const std::string style = data.optional_choice(
+      row.key("atom_style").name, c.rotating ? "sphere" : "atomic", {"atomic", "sphere"});
+  if (style == "atomic") {
+    try {
+      std::ostringstream probe;
+      write_lammps_data(probe, system, style, "");
+    } catch (const Error& e) {
+      data.fail("atom_style", e.message(), e.hint());
+    }
   }
+  if (!system.bodies.empty())
+    data.fail("file",
+              "a LAMMPS data file written by mesopart holds no rigid bodies (they would be "
+              "lost)",
+              "keep the run's checkpoint, or its extxyz trajectory (the body column)");
+  data.finish();
+  c.sim.add_observer(std::make_unique<SnapshotWriter>(
+      "lammps_data", config_detail::output_path(c.directory, file), every,
+      [style](std::ostream& out, const System& s) {
+        write_lammps_data(out, s, style, title(s, "data file") + ", atom_style " + style);
+      }));
 }
 
 }  // namespace mesopart

@@ -12,6 +12,7 @@
 #include "mesopart/simulation/config_event_driven.hpp"
 #include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/integrator_styles.hpp"
+#include "mesopart/simulation/observer_tables.hpp"
 
 using namespace mesopart;
 using namespace mesopart::config_test;
@@ -116,4 +117,53 @@ TEST(ConfigDocs, EveryContactLawAndKeyIsInTheReference) {
     for (const StyleKey& key : law.keys)
       EXPECT_NE(section.find("`" + key.name + "`"), std::string::npos) << law.name << ": " << key.name;
   }
+}
+
+/// The section of docs/input-reference.md whose heading (of any level) is `title`: from the
+/// heading to the next heading of the same or a higher level.
+static std::string reference_subsection(const std::string& title) {
+  std::ifstream in(std::string(MESOPART_SOURCE_DIR) + "/docs/input-reference.md");
+  std::string line, section;
+  std::size_t level = 0;
+  bool inside = false, in_code = false;
+  while (std::getline(in, line)) {
+    if (line.rfind("```", 0) == 0) in_code = !in_code;
+    const std::size_t hashes = in_code ? 0 : line.find_first_not_of('#');
+    const bool heading = hashes > 0 && hashes != std::string::npos && line[hashes] == ' ';
+    if (inside && heading && hashes <= level) break;
+    if (!inside && heading && line.substr(hashes + 1) == title) {
+      inside = true;
+      level = hashes;
+    }
+    if (inside) section += line + "\n";
+  }
+  return section;
+}
+
+/// Whether a row of a key table in `section` names `key` in its first cell.
+static bool key_row(const std::string& section, const std::string& key) {
+  std::istringstream lines(section);
+  std::string line;
+  while (std::getline(lines, line)) {
+    if (line.rfind("| ", 0) != 0) continue;
+    const std::string first = line.substr(0, line.find('|', 1));
+    if (first.find("`" + key + "`") != std::string::npos) return true;
+  }
+  return false;
+}
+
+TEST(ConfigDocs, EveryObserverTableAndKeyIsInTheReference) {
+  std::size_t rows = 0;
+  for (const auto* table : {&output_rows(), &analysis_rows()})
+    for (const ObserverRow& row : *table) {
+      ++rows;
+      const std::string section = reference_subsection("`[" + row.path + "]`");
+      ASSERT_FALSE(section.empty()) << "no heading `[" << row.path << "]`";
+      EXPECT_FALSE(row.summary.empty()) << row.path;
+      for (const StyleKey& key : row.keys) {
+        EXPECT_TRUE(key_row(section, key.name)) << row.path << ": " << key.name;
+        EXPECT_FALSE(key.meaning.empty()) << row.path << ": " << key.name;
+      }
+    }
+  EXPECT_GE(rows, 18u);
 }
