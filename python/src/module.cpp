@@ -10,6 +10,7 @@
 #include "mesopart/interactions/registry.hpp"
 #include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/integrator_styles.hpp"
+#include "mesopart/simulation/observer_tables.hpp"
 #include "mesopart/simulation/pair_keys.hpp"
 
 namespace mesopart::python {
@@ -114,8 +115,18 @@ PYBIND11_MODULE(_mesopart, m) {
           for (const mesopart::StyleKey& k : keys) {
             py::dict key;
             key["name"] = k.name;
-            key["type"] = k.integer ? "integer" : "float";
-            key["default"] = k.fallback ? py::cast(*k.fallback) : py::none();
+            key["type"] = k.type_name();
+            // A number (an int for an integer key, so it goes back into a model as one); a
+            // bool; a string, a choice, or what a computed default is; or None: required.
+            if (k.fallback)
+              key["default"] =
+                  k.integer ? py::cast(static_cast<long long>(*k.fallback)) : py::cast(*k.fallback);
+            else if (k.type == "bool")
+              key["default"] = k.default_text == "true";
+            else if (!k.type.empty() || !k.default_text.empty())
+              key["default"] = k.default_text;
+            else
+              key["default"] = py::none();
             key["range"] = k.range.describe();
             key["meaning"] = k.meaning;
             out.append(key);
@@ -136,20 +147,13 @@ PYBIND11_MODULE(_mesopart, m) {
           py::dict row;
           row["name"] = std::string(s.name);
           row["summary"] = std::string(s.summary);
-          py::list keys;
-          for (const mesopart::PairKeyRow* k : mesopart::pair_keys_of(s)) {
-            py::dict key;
-            key["name"] = k->key.name;
-            key["type"] = k->boolean ? "bool" : "float";
-            if (k->boolean)
-              key["default"] = py::cast(*k->key.fallback != 0.0);
-            else
-              key["default"] = k->key.fallback ? py::cast(*k->key.fallback) : py::none();
-            key["range"] = k->key.range.describe();
-            key["meaning"] = k->key.meaning;
-            key["per_pair"] = k->field != nullptr;  // also in [[pair.coeff]]
-            keys.append(key);
-          }
+          const std::vector<const mesopart::PairKeyRow*> rows = mesopart::pair_keys_of(s);
+          std::vector<mesopart::StyleKey> key_rows;
+          for (const mesopart::PairKeyRow* k : rows) key_rows.push_back(k->key);
+          py::list keys = keys_of(key_rows);
+          // per_pair: the key may also be given per species pair, in [[pair.coeff]].
+          for (std::size_t i = 0; i < rows.size(); ++i)
+            keys[i].cast<py::dict>()["per_pair"] = rows[i]->field != nullptr;
           row["keys"] = keys;
           pairs.append(row);
         }
@@ -172,6 +176,22 @@ PYBIND11_MODULE(_mesopart, m) {
         d["pair"] = pairs;
         d["granular.normal"] = normal;
         d["granular.tangential"] = tangential;
+        const auto observers_of = [&](const std::vector<mesopart::ObserverRow>& rows) {
+          static const char* const families[] = {"particles", "granular", "bodies"};
+          py::list out;
+          for (const mesopart::ObserverRow& r : rows) {
+            py::dict row;
+            row["name"] = std::string(r.name());
+            row["table"] = r.path;
+            row["summary"] = r.summary;
+            row["family"] = families[static_cast<int>(r.family)];
+            row["keys"] = keys_of(r.keys);
+            out.append(row);
+          }
+          return out;
+        };
+        d["output"] = observers_of(mesopart::output_rows());
+        d["analysis"] = observers_of(mesopart::analysis_rows());
         return d;
       },
       "The styles a model may name, from the engine's own tables: [integrator] styles and the "

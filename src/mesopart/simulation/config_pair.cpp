@@ -104,13 +104,15 @@ std::unique_ptr<Interaction> read_pair(const TomlTable& t, const SpeciesTable& s
   std::map<std::string, double, std::less<>> whole;
   for (const PairKeyRow& row : pair_keys()) {
     if (row.field) continue;
-    if (!takes(style, row.family)) {
-      t.forbid(row.key.name, row.refusal(style));
-      whole[row.key.name] = *row.key.fallback;
-    } else if (row.boolean) {
-      whole[row.key.name] = t.optional<bool>(row.key.name, *row.key.fallback != 0.0) ? 1.0 : 0.0;
+    const bool read = takes(style, row.family);
+    if (!read) t.forbid(row.key.name, row.refusal(style));
+    if (row.key.type == "bool") {
+      const bool fallback = row.key.default_text == "true";
+      whole[row.key.name] = (read ? t.optional<bool>(row.key.name, fallback) : fallback) ? 1 : 0;
     } else {
-      whole[row.key.name] = t.optional<double>(row.key.name, *row.key.fallback, row.key.range);
+      whole[row.key.name] =
+          read ? t.optional<double>(row.key.name, *row.key.fallback, row.key.range)
+               : *row.key.fallback;
     }
   }
   const bool shift = whole.at("shift") != 0.0;

@@ -24,12 +24,13 @@ struct PairValues {
 enum class PairFamily { epsilon_sigma, exponent, repulsion, thermostat, cutoff, shift };
 
 struct PairKeyRow {
-  StyleKey key;  ///< name, default (none: every species pair needs a value), range, meaning
+  /// name, default (none: every species pair needs a value), range, meaning; shift is a
+  /// bool (type "bool", default_text "true")
+  StyleKey key;
   PairFamily family;
   /// Where a per-pair value goes; nullptr for a key of the whole table (shift, kT, exponent),
   /// which [[pair.coeff]] does not take.
   std::optional<double> PairValues::*field = nullptr;
-  bool boolean = false;  ///< read as true/false (shift), the default in key.fallback as 0/1
   /// Why a style without this family refuses the key.
   std::string (*refusal)(const PairStyle& style) = nullptr;
 };
