@@ -45,8 +45,10 @@ def test_ctrl_c_checkpoints_the_step_reached_and_resumes(tmp_path, example):
         if child.poll() is None:
             child.kill()
     assert line[0] == "interrupted", line
+    # The callback printed at step 200; the stop check after that step's observers may already
+    # see the signal, so the run stops at step 200 or later.
     step = int(line[1])
-    assert step > 200, step
+    assert step >= 200, step
     # 0.1 s between checks, plus writing the checkpoint; generous for a loaded CI machine.
     assert stopped < 5.0, stopped
     # [output.checkpoint] file = "soft_spheres.ckpt": the checkpoint of the step reached.
