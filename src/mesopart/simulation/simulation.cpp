@@ -12,15 +12,16 @@
 #include "mesopart/io/checkpoint_file.hpp"
 #include "mesopart/io/system_state.hpp"
 #include "mesopart/particles/kinetic.hpp"
-#include "mesopart/particles/spatial_sort.hpp"
 #include "mesopart/simulation/output_lengths.hpp"
 
 namespace mesopart {
 
-Simulation::Simulation(System system) : system_(std::move(system)) {}
+Simulation::Simulation(System system) : system_(std::move(system)) {
+  forces_.set_sort_every(20);
+}
 
 void Simulation::add_interaction(std::unique_ptr<Interaction> interaction) {
-  interactions_.push_back(std::move(interaction));
+  forces_.add_interaction(std::move(interaction));
   ready_ = false;
 }
 
@@ -76,50 +77,18 @@ void Simulation::check_setup() const {
 
 void Simulation::setup() {
   check_setup();
-  // One list serves all interactions: the cut-off per species pair is the largest any
-  // interaction asks for.
-  const int ns = std::max(1, system_.species.size());
-  PairTable<double> cut(ns, 0.0);
-  double radius_factor = 0.0;
-  for (const auto& inter : interactions_) {
-    for (int a = 0; a < ns; ++a)
-      for (int b = a; b < ns; ++b) cut.set(a, b, std::max(cut(a, b), inter->cutoff(a, b)));
-    radius_factor = std::max(radius_factor, inter->radius_factor());
-  }
-  list_.set_species_cutoffs(cut);
-  list_.set_radius_factor(radius_factor);
-  half_list_ = list_.storage() == NeighborStorage::half;
-  const double rc = list_.max_cutoff(system_.particles);
-  for (int d = 0; d < 3; ++d)
-    if (system_.box.periodic(d) && system_.box.length(d) < 2.0 * rc)
-      throw Error(fmt::format("periodic box length {} along {} is less than twice the cut-off "
-                              "{} (a particle would see two images of one neighbour)",
-                              system_.box.length(d), "xyz"[d], rc),
-                  "box", "enlarge the box or shorten the cut-off");
-  if (resumed_ && list_.reference_positions().size() == system_.particles.n_local()) {
-    // Resumed: rebuild ghosts and list from the positions of the last build, exactly as the
-    // uninterrupted run had them, then put the current positions back.
-    ParticleData& p = system_.particles;
-    const std::uint64_t builds = list_.builds();
-    p.clear_ghosts();
-    std::vector<Vec3> current(p.x.begin(), p.x.end());
-    std::copy(list_.reference_positions().begin(), list_.reference_positions().end(), p.x.begin());
-    // The box as it was at that build (a barostat rescales it about its centre since).
-    Box build_box = system_.box;
-    build_box.set_lengths(list_.reference_box_lengths());
-    comm_.build(p, build_box, list_.ghost_width(p));
-    list_.build(p, build_box);
-    list_.set_builds(builds);
-    std::copy(current.begin(), current.end(), p.x.begin());
-    comm_.update_ghosts(p, system_.box);
+  forces_.configure(system_);
+  if (resumed_ && forces_.has_reference_for(system_)) {
+    forces_.rebuild_at_reference(system_);
   } else {
-    rebuild();
+    if (forces_.list().builds() > 0) forces_.check_displacements(system_);
+    forces_.rebuild(system_);
   }
   if (!system_.bodies.empty()) refresh_member_indices(system_);
   // Overlapping bodies are refused at the start of a run, not on a resume: soft interactions
   // (a DPD solvent) let spheres approach closer during the dynamics, and that is no error.
   if (!system_.bodies.empty() && !resumed_) {
-    if (const auto overlap = find_body_overlap(system_, list_, kBodyOverlapFraction)) {
+    if (const auto overlap = find_body_overlap(system_, forces_.list(), kBodyOverlapFraction)) {
       const ParticleData& p = system_.particles;
       auto owner = [&](std::size_t i) {
         return p.body[i] >= 0 ? fmt::format("body {}", p.body[i]) : std::string("free particle");
@@ -135,7 +104,7 @@ void Simulation::setup() {
     }
   }
   setup_notes_.clear();
-  for (const auto& inter : interactions_) inter->check_setup(system_, setup_notes_);
+  for (const auto& inter : forces_.interactions()) inter->check_setup(system_, setup_notes_);
   ready_ = true;
   if (resumed_) {
     // Keep the forces saved in the checkpoint: velocity-dependent forces (DPD) were evaluated
@@ -150,58 +119,13 @@ void Simulation::setup() {
   check_kicks();
 }
 
-void Simulation::rebuild() {
-  ParticleData& p = system_.particles;
-  if (list_.builds() > 0) check_displacements();
-  if (sort_every_ > 0 && list_.builds() % sort_every_ == 0) {
-    p.clear_ghosts();
-    p.permute_local(spatial_sort_order(p, system_.box, list_.ghost_width(p)));
-    if (!system_.bodies.empty()) refresh_member_indices(system_);
-  }
-  comm_.build(p, system_.box, list_.ghost_width(p));
-  list_.build(p, system_.box);
-}
-
-void Simulation::check_displacements() const {
-  const ParticleData& p = system_.particles;
-  const auto& ref = list_.reference_positions();
-  const double rc = list_.max_cutoff(p);
-  const double max_jump = 0.5 * list_.skin() + 0.5 * rc;
-  for (std::size_t i = 0; i < p.n_local(); ++i) {
-    const double d2 = norm2(p.x[i] - ref[i]);
-    if (!std::isfinite(d2) || !std::isfinite(norm2(p.v[i])))
-      throw Error(fmt::format("particle tag {} has a non-finite position or velocity (NaN or "
-                              "inf) at step {}",
-                              p.tag[i], system_.step),
-                  fmt::format("step {}", system_.step),
-                  "the time step is too large or particles overlapped; reduce dt or minimise "
-                  "the starting configuration");
-    // The list is checked every step, so at the previous step every particle was within
-    // skin/2 of its reference and no pair was missed; the list is rebuilt now. A particle
-    // that nevertheless got farther than skin/2 + r_c/2 jumped more than half an interaction
-    // range in ONE step: the time step is far too large and the dynamics is meaningless.
-    if (rc > 0.0 && d2 > max_jump * max_jump)
-      throw Error(fmt::format("particle tag {} moved {:.4g} since the last neighbour-list build, "
-                              "more than half the interaction range ({:.4g}) in one step",
-                              p.tag[i], std::sqrt(d2), 0.5 * rc),
-                  fmt::format("step {}", system_.step),
-                  "the time step is far too large for these forces: reduce dt");
-    for (int d = 0; d < 3; ++d)
-      if (!system_.box.periodic(d) &&
-          (p.x[i][d] < system_.box.lo()[d] || p.x[i][d] >= system_.box.hi()[d]))
-        throw Error(fmt::format("particle tag {} left the bounded box along {} ({} = {})", p.tag[i],
-                                "xyz"[d], "xyz"[d], p.x[i][d]),
-                    fmt::format("step {}", system_.step),
-                    "add walls on that axis, make it periodic, or reduce dt");
-  }
-}
-
 void Simulation::check_kicks() const {
   // A particle whose force alone would carry it past half the skin in one step means an
   // overlap the integrator cannot resolve: stop before it explodes and name the pair.
   const ParticleData& p = system_.particles;
+  const NeighborList& list = forces_.list();
   const double dt2 = system_.dt * system_.dt;
-  const double limit = max_kick_fraction_ * list_.skin();
+  const double limit = max_kick_fraction_ * list.skin();
   for (std::size_t i = 0; i < p.n_local(); ++i) {
     const double kick = norm(p.f[i]) * dt2 / (2.0 * p.mass[i]);
     if (kick <= limit) continue;
@@ -210,8 +134,8 @@ void Simulation::check_kicks() const {
     double best = HUGE_VAL;
     const std::size_t nl = p.n_local();
     auto source = [&](std::size_t k) { return k < nl ? k : p.ghost_source[k - nl]; };
-    for (std::size_t a = 0; a < list_.rows(); ++a)
-      for (const std::uint32_t b : list_.neighbors(a)) {
+    for (std::size_t a = 0; a < list.rows(); ++a)
+      for (const std::uint32_t b : list.neighbors(a)) {
         const bool a_is_i = a == i, b_is_i = source(b) == i;
         if (!a_is_i && !b_is_i) continue;
         const double r2 = norm2(p.x[b] - p.x[a]);
@@ -222,7 +146,8 @@ void Simulation::check_kicks() const {
       }
     // DPD beads overlap by design (soft repulsion), so a kick that large is a time step too
     // large for the conservative force or the thermostat's random force, not an overlap.
-    if (const std::vector<DpdThermostat*> dpd = dpd_thermostats(interactions_); !dpd.empty()) {
+    if (const std::vector<DpdThermostat*> dpd = dpd_thermostats(forces_.interactions());
+        !dpd.empty()) {
       double a_max = 0.0, gamma_max = 0.0;
       for (const DpdThermostat* t : dpd)
         for (int a = 0; a < t->params().n_species(); ++a)
@@ -240,7 +165,7 @@ void Simulation::check_kicks() const {
           fmt::format("dt = {} is too large for DPD: the conservative and random forces on "
                       "particle tag {} ({:.4g}) would move it {:.4g} in one step, more than {} of "
                       "the skin {}",
-                      system_.dt, p.tag[i], norm(p.f[i]), kick, max_kick_fraction_, list_.skin()),
+                      system_.dt, p.tag[i], norm(p.f[i]), kick, max_kick_fraction_, list.skin()),
           fmt::format("step {}", system_.step),
           fmt::format("use dt <= {:.3g} (Groot & Warren: dt <= 0.04-0.06 for a = 25, rho = 3; "
                       "here {}, gamma = {:.4g}); [minimize] does not help: DPD beads overlap "
@@ -255,7 +180,7 @@ void Simulation::check_kicks() const {
                      : fmt::format("particle tag {}: ", p.tag[i]);
     throw Error(fmt::format("{}force {:.4g} would move it {:.4g} in one step, more than {} of "
                             "the skin {}",
-                            pair, norm(p.f[i]), kick, max_kick_fraction_, list_.skin()),
+                            pair, norm(p.f[i]), kick, max_kick_fraction_, list.skin()),
                 fmt::format("step {}", system_.step),
                 "remove overlaps first with [minimize], or reduce dt");
   }
@@ -273,15 +198,7 @@ ForceFlags Simulation::flags_for_step(std::uint64_t step) const {
 }
 
 ForceTally Simulation::compute_forces(const ForceFlags& flags) {
-  ParticleData& p = system_.particles;
-  if (list_.needs_rebuild(p, system_.box))
-    rebuild();
-  else
-    comm_.update_ghosts(p, system_.box);
-  p.zero_forces();
-  ForceTally tally;
-  for (const auto& inter : interactions_) inter->compute(system_, list_, flags, tally);
-  if (half_list_) comm_.fold_forces(p);
+  const ForceTally tally = forces_.evaluate(system_, flags);
   tally_ = tally;
   tally_flags_ = flags;
   return tally;
@@ -300,7 +217,7 @@ std::uint64_t Simulation::run(std::uint64_t steps, bool observe_start) {
     const auto start = clock::now();
     const double n = static_cast<double>(system_.particles.n_local());
     for (std::uint64_t k = 1; k <= steps; ++k) {
-      integrator_->pair_sweep(system_, list_);
+      integrator_->pair_sweep(system_, forces_.list());
       integrator_->initial_integrate(system_);
       // The clock moves before the force evaluation: forces of step s are evaluated with
       // system.step == s, so step-keyed random forces (DPD) never repeat a step's numbers.
@@ -388,12 +305,12 @@ std::vector<unsigned char> Simulation::save_state() const {
   save_system(w, copy);
   w.put_string(integrator_ ? integrator_->name() : "");
   if (integrator_) integrator_->save_state(w);
-  w.put<std::uint64_t>(interactions_.size());
-  for (const auto& inter : interactions_) {
+  w.put<std::uint64_t>(forces_.interactions().size());
+  for (const auto& inter : forces_.interactions()) {
     w.put_string(inter->name());
     inter->save_state(w);
   }
-  list_.save_state(w);
+  forces_.save_state(w);
   w.put<std::uint64_t>(observers_.size());
   for (const auto& o : observers_) {
     w.put_string(o->name());
@@ -432,15 +349,15 @@ void Simulation::load_state(const std::vector<unsigned char>& bytes) {
                 "checkpoint", kSameInput);
   integrator_->load_state(r);
   const auto n_inter = r.get<std::uint64_t>();
-  if (n_inter != interactions_.size())
+  if (n_inter != forces_.interactions().size())
     throw Error("checkpoint and input define different interactions", "checkpoint", kSameInput);
-  for (const auto& inter : interactions_) {
+  for (const auto& inter : forces_.interactions()) {
     if (r.get_string() != inter->name())
       throw Error("checkpoint and input define different interactions", "checkpoint",
                   kSameInput);
     inter->load_state(r);
   }
-  list_.load_state(r);
+  forces_.load_state(r);
   // Observers with state are matched in order; stateless writers are the input's to choose.
   std::vector<std::string> saved_names;
   std::vector<std::vector<unsigned char>> saved_states;

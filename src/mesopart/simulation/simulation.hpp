@@ -1,6 +1,7 @@
-// Simulation: owns the System, the interactions, the integrator, the neighbour list, the Comm
-// and the observers, and runs the step loop. The TOML reader builds one through this public
-// API, exactly as tests do.
+// Simulation: owns the System, the force evaluator (which owns the interactions, the
+// neighbour list and the Comm: simulation/force_evaluator.hpp), the integrator and the
+// observers, and runs the step loop. The TOML reader builds one through this public API,
+// exactly as tests do.
 #pragma once
 #include <chrono>
 #include <functional>
@@ -8,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/integrators/integrator.hpp"
 #include "mesopart/io/checkpoint_fingerprint.hpp"
 #include "mesopart/interactions/interaction.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 #include "mesopart/simulation/observer.hpp"
 
 namespace mesopart {
@@ -49,14 +50,18 @@ class Simulation {
   void add_interaction(std::unique_ptr<Interaction> interaction);
   void set_integrator(std::unique_ptr<Integrator> integrator);
   void add_observer(std::unique_ptr<Observer> observer);
-  const std::vector<std::unique_ptr<Interaction>>& interactions() const { return interactions_; }
+  const std::vector<std::unique_ptr<Interaction>>& interactions() const {
+    return forces_.interactions();
+  }
   const std::vector<std::unique_ptr<Observer>>& observers() const { return observers_; }
   Integrator* integrator() { return integrator_.get(); }
 
-  NeighborList& neighbor_list() { return list_; }
-  const NeighborList& neighbor_list() const { return list_; }
-  /// Reorder particles spatially every this many neighbour builds (0 = never).
-  void set_sort_every(std::uint64_t builds) { sort_every_ = builds; }
+  NeighborList& neighbor_list() { return forces_.list(); }
+  const NeighborList& neighbor_list() const { return forces_.list(); }
+  /// The force evaluation (interactions, list, Comm) this Simulation steps with.
+  const ForceEvaluator& force_evaluator() const { return forces_; }
+  /// Reorder particles spatially every this many neighbour builds (0 = never; 20 by default).
+  void set_sort_every(std::uint64_t builds) { forces_.set_sort_every(builds); }
   /// Spheres of different rigid bodies closer than this fraction of their radii sum at set-up
   /// are an overlapping start, refused.
   static constexpr double kBodyOverlapFraction = 0.8;
@@ -89,7 +94,8 @@ class Simulation {
     progress_ = std::move(progress);
   }
 
-  /// Rebuilds ghosts/list if needed and evaluates all forces of the current positions.
+  /// Rebuilds ghosts/list if needed and evaluates all forces of the current positions
+  /// (ForceEvaluator::evaluate), keeping the tally for thermo().
   ForceTally compute_forces(const ForceFlags& flags);
   /// Thermodynamic sample of the current step (energy/virial from the last evaluation).
   ThermoSample thermo() const;
@@ -121,25 +127,19 @@ class Simulation {
 
  private:
   void check_setup() const;
-  void rebuild();
   void check_kicks() const;
-  void check_displacements() const;
   ForceFlags flags_for_step(std::uint64_t step) const;
 
   System system_;
-  std::vector<std::unique_ptr<Interaction>> interactions_;
+  ForceEvaluator forces_;
   std::unique_ptr<Integrator> integrator_;
   std::vector<std::unique_ptr<Observer>> observers_;
-  NeighborList list_;
-  SerialComm comm_;
-  std::uint64_t sort_every_ = 20;
   double max_kick_fraction_ = 0.5;
   bool ready_ = false;
   std::vector<std::string> setup_notes_;
   InputFingerprint fingerprint_;
   std::vector<std::string> resume_notes_;
   bool resumed_ = false;  ///< load_state ran: rebuild the list from its saved reference
-  bool half_list_ = false;
   ForceTally tally_;
   ForceFlags tally_flags_;
   double rate_ = 0.0;
