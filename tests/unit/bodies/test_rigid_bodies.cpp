@@ -11,6 +11,7 @@
 #include "mesopart/core/error.hpp"
 #include "mesopart/neighbor/all_pairs.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 
@@ -121,11 +122,10 @@ TEST(RigidBodies, NeighbourListSkipsPairsInsideOneBody) {
   // A few free particles too.
   for (int k = 0; k < 5; ++k) s.particles.add({0.3 + k, 3.1, 0.2 * k}, {}, 1.0, 0.2, 0, 1000 + k);
   const double rc = 1.0;
-  NeighborList list(0.2, NeighborStorage::half);
-  list.set_species_cutoffs(PairTable<double>(1, rc));
-  SerialComm comm;
-  comm.build(s.particles, s.box, list.ghost_width(s.particles));
-  list.build(s.particles, s.box);
+  ForceEvaluator evaluator(NeighborList(0.2, NeighborStorage::half));
+  evaluator.list().set_species_cutoffs(PairTable<double>(1, rc));
+  evaluator.rebuild(s);
+  const NeighborList& list = evaluator.list();
   const ParticleData& p = s.particles;
   std::vector<std::pair<std::int64_t, std::int64_t>> listed;
   for (std::size_t i = 0; i < list.rows(); ++i)

@@ -6,7 +6,6 @@
 
 #include <cmath>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/integrators/groot_warren.hpp"
 #include "mesopart/integrators/shardlow.hpp"
@@ -17,6 +16,7 @@
 #include "mesopart/particles/kinetic.hpp"
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/velocities.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 #include "mesopart/simulation/simulation.hpp"
 #ifdef MESOPART_HAVE_OPENMP
 #include <omp.h>
@@ -208,12 +208,12 @@ TEST(GrootWarrenVerlet, ResumeWithAnotherLambdaIsRefused) {
 // implicit one u2 = u1 + M (s - g u2); the velocities change along e only, momentum fixed.
 struct OnePair {
   System system;
-  NeighborList list;
+  ForceEvaluator evaluator;
 };
 
 OnePair one_pair(const Vec3& xi, const Vec3& xj, NeighborStorage storage) {
   OnePair c;
-  c.list = NeighborList(0.3, storage);
+  c.evaluator = ForceEvaluator(NeighborList(0.3, storage));
   System& s = c.system;
   s.box = Box::cube(5.0);
   s.species.add({"W", 1.0, 0.5});
@@ -222,9 +222,8 @@ OnePair one_pair(const Vec3& xi, const Vec3& xj, NeighborStorage storage) {
   s.dt = 0.05;
   s.particles.add(xi, {1.0, 1.0, -0.5}, 1.0, 0.5, 0, 40);
   s.particles.add(xj, {-1.0, -1.0, 0.5}, 2.0, 0.5, 0, 3);
-  SerialComm().build(s.particles, s.box, 1.3);
-  c.list.set_species_cutoffs(PairTable<double>(1, 1.0));
-  c.list.build(s.particles, s.box);
+  c.evaluator.list().set_species_cutoffs(PairTable<double>(1, 1.0));
+  c.evaluator.rebuild(s);  // ghost width 1.0 + 0.3
   return c;
 }
 
@@ -237,7 +236,7 @@ void check_one_pair(const Vec3& xi, const Vec3& xj, double kT,
   ParticleData& p = c.system.particles;
   const Vec3 vi0 = p.v[0], vj0 = p.v[1];
   const Vec3 momentum0 = vi0 * 1.0 + vj0 * 2.0;
-  shardlow.pair_sweep(c.system, c.list);
+  shardlow.pair_sweep(c.system, c.evaluator.list());
 
   const Vec3 d = c.system.box.min_image(xi - xj);
   const double r = norm(d);

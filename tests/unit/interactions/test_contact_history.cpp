@@ -12,11 +12,11 @@
 #include <tuple>
 #include <vector>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/core/random.hpp"
 #include "mesopart/interactions/granular/contact_history.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 #include "mesopart/particles/system.hpp"
 
 using namespace mesopart;
@@ -27,8 +27,7 @@ namespace {
 // species cut-off), built as Simulation builds them. Tags are not the indices.
 struct Cloud {
   System system;
-  NeighborList list;
-  SerialComm comm;
+  ForceEvaluator evaluator;
 
   explicit Cloud(NeighborStorage storage, std::int64_t tag_stride = 7, std::size_t n = 120,
                  double side = 5.0) {
@@ -40,15 +39,13 @@ struct Cloud {
       system.particles.add(x, {}, 1.0, 0.4 + 0.2 * rng.uniform(), 0,
                            1000 + tag_stride * static_cast<std::int64_t>(k));
     }
-    list = NeighborList(0.2, storage);
-    list.set_species_cutoffs(PairTable<double>(1, 0.0));
-    list.set_radius_factor(1.0);
+    evaluator = ForceEvaluator(NeighborList(0.2, storage));
+    evaluator.list().set_species_cutoffs(PairTable<double>(1, 0.0));
+    evaluator.list().set_radius_factor(1.0);
     build();
   }
-  void build() {
-    comm.build(system.particles, system.box, list.ghost_width(system.particles));
-    list.build(system.particles, system.box);
-  }
+  const NeighborList& list() const { return evaluator.list(); }
+  void build() { evaluator.rebuild(system); }
   /// Reorders the locals (as a spatial sort does) and rebuilds ghosts and list.
   void permute(const std::vector<std::uint32_t>& order) {
     system.particles.clear_ghosts();
@@ -75,8 +72,8 @@ Vec3 pair_value(std::int64_t a, std::int64_t b) {
 std::vector<std::pair<std::int64_t, std::int64_t>> entry_tags(const Cloud& c) {
   std::vector<std::pair<std::int64_t, std::int64_t>> out;
   const ParticleData& p = c.system.particles;
-  for (std::size_t i = 0; i < c.list.rows(); ++i)
-    for (const std::uint32_t j : c.list.neighbors(i)) out.emplace_back(p.tag[i], p.tag[j]);
+  for (std::size_t i = 0; i < c.list().rows(); ++i)
+    for (const std::uint32_t j : c.list().neighbors(i)) out.emplace_back(p.tag[i], p.tag[j]);
   return out;
 }
 
@@ -99,19 +96,19 @@ TEST(ContactHistory, KeepsValuesByTagPairAcrossReorderAndRebuild) {
     SCOPED_TRACE(stride);
     Cloud cloud(NeighborStorage::half, stride);
     ContactHistory h;
-    h.sync(cloud.system.particles, cloud.list);
-    ASSERT_EQ(h.size(), cloud.list.n_pairs());
+    h.sync(cloud.system.particles, cloud.list());
+    ASSERT_EQ(h.size(), cloud.list().n_pairs());
     ASSERT_GT(h.size(), 50u);
     EXPECT_EQ(h.n_active(), 0u);  // a fresh history is zero
     fill_with_pair_values(h, cloud);
     const auto before = entry_tags(cloud);
 
     // A sync without a rebuild keeps the values as they are.
-    h.sync(cloud.system.particles, cloud.list);
+    h.sync(cloud.system.particles, cloud.list());
     EXPECT_EQ(h[3], pair_value(before[3].first, before[3].second));
 
     cloud.permute(cloud.reversed_order());
-    h.sync(cloud.system.particles, cloud.list);
+    h.sync(cloud.system.particles, cloud.list());
     const auto after = entry_tags(cloud);
     ASSERT_EQ(h.size(), after.size());
     ASSERT_EQ(after.size(), before.size());  // same pairs, other indices and rows
@@ -124,8 +121,8 @@ TEST(ContactHistory, KeepsValuesByTagPairAcrossReorderAndRebuild) {
     for (const auto& t : after) flipped += orientation.count(t) == 0;
     EXPECT_GT(flipped, 10u);
     std::size_t ghost_entries = 0;
-    for (std::size_t i = 0; i < cloud.list.rows(); ++i)
-      for (const std::uint32_t j : cloud.list.neighbors(i))
+    for (std::size_t i = 0; i < cloud.list().rows(); ++i)
+      for (const std::uint32_t j : cloud.list().neighbors(i))
         ghost_entries += j >= cloud.system.particles.n_local();
     EXPECT_GT(ghost_entries, 5u);
 
@@ -147,18 +144,18 @@ TEST(ContactHistory, RemapAfterRebuildEqualsSaveLoadThenRebuild) {
   for (const NeighborStorage storage : {NeighborStorage::half, NeighborStorage::full}) {
     Cloud cloud(storage);
     ContactHistory h;
-    h.sync(cloud.system.particles, cloud.list);
+    h.sync(cloud.system.particles, cloud.list());
     const auto tags = entry_tags(cloud);
     for (std::size_t k = 0; k < tags.size(); ++k)
       h[k] = k % 3 == 0 ? Vec3{} : pair_value(tags[k].first, tags[k].second) * (1.0 + 1e-3 * k);
     ByteWriter w;
     h.save_state(w);
     cloud.permute(cloud.reversed_order());
-    h.sync(cloud.system.particles, cloud.list);
+    h.sync(cloud.system.particles, cloud.list());
     ContactHistory resumed;
     ByteReader r(w.bytes());
     resumed.load_state(r);
-    resumed.sync(cloud.system.particles, cloud.list);
+    resumed.sync(cloud.system.particles, cloud.list());
     EXPECT_TRUE(same_bits(h.values(), resumed.values()));
     EXPECT_GT(h.n_active(), tags.size() / 2);
   }
@@ -167,7 +164,7 @@ TEST(ContactHistory, RemapAfterRebuildEqualsSaveLoadThenRebuild) {
 TEST(ContactHistory, NewPairsStartAtZeroAndZeroValuesAreNotKept) {
   Cloud cloud(NeighborStorage::half);
   ContactHistory h;
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   fill_with_pair_values(h, cloud);
   for (std::size_t k = 0; k < h.size(); k += 2) h[k] = {};
   const std::size_t active = h.n_active();
@@ -179,7 +176,7 @@ TEST(ContactHistory, NewPairsStartAtZeroAndZeroValuesAreNotKept) {
   cloud.system.particles.clear_ghosts();
   cloud.system.particles.x[5] += Vec3{2.5, 2.5, 2.5};
   cloud.build();
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   const auto tags = entry_tags(cloud);
   std::size_t touching_moved = 0;
   for (std::size_t k = 0; k < tags.size(); ++k) {
@@ -196,7 +193,7 @@ TEST(ContactHistory, NewPairsStartAtZeroAndZeroValuesAreNotKept) {
 TEST(ContactHistory, SaveLoadIntoFreshHistoryIsBitExact) {
   Cloud cloud(NeighborStorage::half);
   ContactHistory h;
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   fill_with_pair_values(h, cloud);
   h[0] = {-0.0, 0.0, -0.0};  // the sign of zero survives too
   h[1] = {};
@@ -227,7 +224,7 @@ TEST(ContactHistory, SaveLoadIntoFreshHistoryIsBitExact) {
   fresh.save_state(again);
   EXPECT_EQ(again.bytes(), w.bytes());
 
-  fresh.sync(cloud.system.particles, cloud.list);
+  fresh.sync(cloud.system.particles, cloud.list());
   EXPECT_TRUE(same_bits(fresh.values(), h.values()));
   EXPECT_TRUE(std::signbit(fresh[0].x));
   EXPECT_FALSE(std::signbit(fresh[1].x));
@@ -238,7 +235,7 @@ TEST(ContactHistory, SaveLoadIntoFreshHistoryIsBitExact) {
   ContactHistory moved;
   ByteReader r2(w.bytes());
   moved.load_state(r2);
-  moved.sync(reordered.system.particles, reordered.list);
+  moved.sync(reordered.system.particles, reordered.list());
   const auto tags = entry_tags(reordered);
   std::size_t checked = 0;
   for (std::size_t k = 0; k < tags.size(); ++k) {
@@ -252,7 +249,7 @@ TEST(ContactHistory, SaveLoadIntoFreshHistoryIsBitExact) {
   ByteReader r3(w.bytes());
   h[2] = {9, 9, 9};
   h.load_state(r3);
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   EXPECT_TRUE(same_bits(h.values(), fresh.values()));
 }
 
@@ -261,7 +258,7 @@ TEST(ContactHistory, FullListRowsKeepTheirOwnValues) {
   // a rebuild each row must get exactly its own value back, not its partner's negative.
   Cloud cloud(NeighborStorage::full);
   ContactHistory h;
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   auto tags = entry_tags(cloud);
   auto own_value = [](std::int64_t a, std::int64_t b) {
     return pair_value(a, b) * (a < b ? 1.0 : 1.0 + 1e-12);
@@ -270,7 +267,7 @@ TEST(ContactHistory, FullListRowsKeepTheirOwnValues) {
   EXPECT_EQ(h.records().size(), h.size());  // both orientations are kept
 
   cloud.permute(cloud.reversed_order());
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   tags = entry_tags(cloud);
   ASSERT_EQ(tags.size(), h.size());
   for (std::size_t k = 0; k < tags.size(); ++k)
@@ -283,7 +280,7 @@ TEST(ContactHistory, FullListRowsKeepTheirOwnValues) {
   ContactHistory hh;
   ByteReader r(w.bytes());
   hh.load_state(r);
-  hh.sync(half.system.particles, half.list);
+  hh.sync(half.system.particles, half.list());
   const auto half_tags = entry_tags(half);
   for (std::size_t k = 0; k < half_tags.size(); ++k)
     EXPECT_EQ(hh[k], own_value(half_tags[k].first, half_tags[k].second));
@@ -316,11 +313,11 @@ TEST(ContactHistory, RefusesCorruptState) {
 TEST(ContactHistory, ClearZeroesEverything) {
   Cloud cloud(NeighborStorage::half);
   ContactHistory h;
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   fill_with_pair_values(h, cloud);
   h.clear();
   EXPECT_EQ(h.n_active(), 0u);
   cloud.permute(cloud.reversed_order());
-  h.sync(cloud.system.particles, cloud.list);
+  h.sync(cloud.system.particles, cloud.list());
   EXPECT_EQ(h.n_active(), 0u);
 }

@@ -6,12 +6,12 @@
 
 #include <cmath>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/interactions/dpd_thermostat.hpp"
 #include "mesopart/interactions/kernels/dpd_conservative.hpp"
 #include "mesopart/interactions/pair_interaction.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 
@@ -61,11 +61,10 @@ TEST(DpdConservative, WorksAsPairInteraction) {
 }
 
 // Two particles (tags 7 and 3) in a periodic cube of side 6 with ghosts and a list built as
-// Simulation does.
+// Simulation does (through a ForceEvaluator).
 struct TwoParticles {
   System system;
-  NeighborList list;
-  SerialComm comm;
+  ForceEvaluator evaluator;
 
   TwoParticles(const Vec3& x0, const Vec3& x1, const Vec3& v0, const Vec3& v1,
                NeighborStorage storage = NeighborStorage::half) {
@@ -76,19 +75,14 @@ struct TwoParticles {
     system.dt = 0.04;
     system.particles.add(x0, v0, 1.0, 0.5, 0, 7);
     system.particles.add(x1, v1, 1.0, 0.5, 0, 3);
-    list = NeighborList(0.3, storage);
-    list.set_species_cutoffs(PairTable<double>(1, 1.0));
-    comm.build(system.particles, system.box, list.ghost_width(system.particles));
-    list.build(system.particles, system.box);
+    evaluator = ForceEvaluator(NeighborList(0.3, storage));
+    evaluator.list().set_species_cutoffs(PairTable<double>(1, 1.0));
+    evaluator.rebuild(system);
   }
+  const NeighborList& list() const { return evaluator.list(); }
   ForceTally forces(DpdThermostat& dpd, bool virial = false) {
-    ParticleData& p = system.particles;
-    comm.update_ghosts(p, system.box);
-    p.zero_forces();
-    ForceTally tally;
-    dpd.compute(system, list, {false, virial}, tally);
-    if (list.storage() == NeighborStorage::half) comm.fold_forces(p);
-    return tally;
+    evaluator.update_ghosts(system);
+    return evaluator.compute(system, {false, virial}, dpd);
   }
 };
 
@@ -192,8 +186,8 @@ TEST(DpdThermostat, WeightExponentAndBenchmarkVariantAndDisable) {
   DpdThermostat dpd = make_thermostat();
   two.system.particles.zero_forces();
   ForceTally t;
-  dpd.compute_without_random_for_benchmark(two.system, two.list, {}, t);
-  two.comm.fold_forces(two.system.particles);
+  dpd.compute_without_random_for_benchmark(two.system, two.list(), {}, t);
+  two.evaluator.fold_forces(two.system.particles);
   want = expected_force(two, kGamma, kKT, 1.0, false);
   for (int d = 0; d < 3; ++d) EXPECT_NEAR(p.f[0][d], want[d], 1e-12 * norm(want));
 
@@ -213,25 +207,12 @@ TEST(DpdThermostat, FusedConservativeTermEqualsSeparateKernel) {
   DpdThermostatParams with_a{kGamma, kKT, 1.0, 1.0};
   with_a.a = 25.0;
   DpdThermostat fused(PairTable<DpdThermostatParams>(1, with_a));
-  const ForceTally tf = [&] {
-    ParticleData& p = fused_two.system.particles;
-    p.zero_forces();
-    ForceTally t;
-    fused.compute(fused_two.system, fused_two.list, {true, true}, t);
-    fused_two.comm.fold_forces(p);
-    return t;
-  }();
+  const ForceTally tf = fused_two.evaluator.compute(fused_two.system, {true, true}, fused);
   DpdThermostat thermostat = make_thermostat();
   PairInteraction<DpdConservative> conservative(
       PairTable<DpdConservative::Params>(1, DpdConservative::make(25.0, 1.0)));
-  ForceTally ts;
-  {
-    ParticleData& p = split_two.system.particles;
-    p.zero_forces();
-    conservative.compute(split_two.system, split_two.list, {true, true}, ts);
-    thermostat.compute(split_two.system, split_two.list, {true, true}, ts);
-    split_two.comm.fold_forces(p);
-  }
+  Interaction* const both[] = {&conservative, &thermostat};
+  const ForceTally ts = split_two.evaluator.compute(split_two.system, {true, true}, both);
   const ParticleData& pf = fused_two.system.particles;
   const ParticleData& ps = split_two.system.particles;
   const double scale = norm(ps.f[0]);
@@ -244,10 +225,7 @@ TEST(DpdThermostat, FusedConservativeTermEqualsSeparateKernel) {
     for (int b = 0; b < 3; ++b) EXPECT_NEAR(tf.virial(a, b), ts.virial(a, b), 1e-12 * scale);
   // Disabled (Shardlow): F^C alone, as DpdConservative gives it.
   fused.set_enabled(false);
-  ForceTally t_off;
-  fused_two.system.particles.zero_forces();
-  fused.compute(fused_two.system, fused_two.list, {true, false}, t_off);
-  fused_two.comm.fold_forces(fused_two.system.particles);
+  const ForceTally t_off = fused_two.evaluator.compute(fused_two.system, {true, false}, fused);
   const Vec3 d = pf.x[0] - pf.x[1];
   const double r = norm(d);
   const Vec3 want = d * (25.0 * (1.0 - r) / r);

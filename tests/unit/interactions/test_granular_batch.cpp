@@ -14,12 +14,12 @@
 #include <string>
 #include <vector>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/interactions/granular/contact_batch.hpp"
 #include "mesopart/interactions/granular/contact_model.hpp"
 #include "mesopart/interactions/granular/granular_pair.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 
@@ -332,12 +332,10 @@ TEST(GranularBatch, GranularPairGivesTheReferenceBitsWithEveryVariant) {
               Vec3{sym(rng), sym(rng), sym(rng)} * 0.05, 0.5, 0.5, (a + b + c) % 2, tag++);
           system.particles.omega[k] = Vec3{sym(rng), sym(rng), sym(rng)};
         }
-    NeighborList list(0.1, NeighborStorage::half);
-    list.set_species_cutoffs(PairTable<double>(2, 0.0));
-    list.set_radius_factor(1.0);
-    SerialComm comm;
-    comm.build(system.particles, system.box, list.ghost_width(system.particles));
-    list.build(system.particles, system.box);
+    ForceEvaluator evaluator(NeighborList(0.1, NeighborStorage::half));
+    evaluator.list().set_species_cutoffs(PairTable<double>(2, 0.0));
+    evaluator.list().set_radius_factor(1.0);
+    evaluator.rebuild(system);
     GranularPair pair(
         ContactSettings{},
         {material(1e6, 0.3, 0.7, 0.5, 0.4, 0.0), material(3e6, 0.25, 0.5, 0.3, 0.2, 0.0)},
@@ -346,10 +344,7 @@ TEST(GranularBatch, GranularPairGivesTheReferenceBitsWithEveryVariant) {
     pair.set_prefetch(prefetch);
     std::vector<Vec3> out;
     for (int step = 0; step < 3; ++step) {
-      system.particles.zero_forces();
-      ForceTally tally;
-      pair.compute(system, list, {true, true}, tally);
-      comm.fold_forces(system.particles);
+      const ForceTally tally = evaluator.compute(system, {true, true}, pair);
       const ParticleData& p = system.particles;
       out.insert(out.end(), p.f.begin(), p.f.begin() + static_cast<long>(p.n_local()));
       out.insert(out.end(), p.torque.begin(), p.torque.begin() + static_cast<long>(p.n_local()));

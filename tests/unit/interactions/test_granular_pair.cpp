@@ -15,11 +15,11 @@
 #include <numeric>
 #include <vector>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/error.hpp"
 #include "mesopart/core/random.hpp"
 #include "mesopart/interactions/granular/granular_pair.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 #include "mesopart/particles/system.hpp"
 
 #ifdef MESOPART_HAVE_OPENMP
@@ -43,38 +43,31 @@ GranularMaterial material(double young, double restitution, double mu_s, double 
 }
 
 // Spheres in a periodic box with ghosts and a contact list (radius factor 1, no species
-// cut-off), set up and updated as Simulation does.
+// cut-off), set up and updated as Simulation does (through a ForceEvaluator).
 struct Rig {
   System system;
-  NeighborList list;
-  SerialComm comm;
+  ForceEvaluator evaluator;
 
   explicit Rig(double side, NeighborStorage storage = NeighborStorage::half, double skin = 0.1,
                int n_species = 1) {
     system.box = Box::cube(side);
     for (int s = 0; s < n_species; ++s) system.species.add({s == 0 ? "A" : "B", 1.0, 0.5});
     system.dt = 1e-4;
-    list = NeighborList(skin, storage);
-    list.set_species_cutoffs(PairTable<double>(n_species, 0.0));
-    list.set_radius_factor(1.0);
+    evaluator = ForceEvaluator(NeighborList(skin, storage));
+    evaluator.list().set_species_cutoffs(PairTable<double>(n_species, 0.0));
+    evaluator.list().set_radius_factor(1.0);
   }
+  // A twin of a run: the same particles, ghosts and list (the evaluator holds no interactions
+  // here, and a SerialComm has no state).
+  Rig(const Rig& other) : system(other.system), evaluator(other.evaluator.list()) {}
   ParticleData& p() { return system.particles; }
-  void build() {
-    comm.build(system.particles, system.box, list.ghost_width(system.particles));
-    list.build(system.particles, system.box);
-  }
+  NeighborList& list() { return evaluator.list(); }
+  const NeighborList& list() const { return evaluator.list(); }
+  void build() { evaluator.rebuild(system); }
   ForceTally forces(Interaction& pair, ForceFlags flags = {}) {
     flags.contact_forces = true;  // the tests read contacts() and last_normal_forces()
-    ParticleData& q = system.particles;
-    if (list.needs_rebuild(q, system.box))
-      build();
-    else
-      comm.update_ghosts(q, system.box);
-    q.zero_forces();
-    ForceTally tally;
-    pair.compute(system, list, flags, tally);
-    if (list.storage() == NeighborStorage::half) comm.fold_forces(q);
-    return tally;
+    evaluator.refresh(system);
+    return evaluator.compute(system, flags, pair);
   }
   /// Index of the local with this tag.
   std::size_t index(std::int64_t tag) const {
@@ -220,7 +213,7 @@ TEST(GranularPair, ComputeRefusesMissingMaterialsAndZeroTimeStep) {
   rig.system.dt = 0.0;
   EXPECT_THROW(rig.forces(pair), Error);
   // contacts() needs the list of the last compute.
-  EXPECT_THROW(pair.contacts(rig.system, rig.list), Error);
+  EXPECT_THROW(pair.contacts(rig.system, rig.list()), Error);
 }
 
 TEST(GranularPair, TwoSpheresMatchContactForceWithNewtonAndAngularMomentum) {
@@ -372,8 +365,8 @@ void drift(Rig& rig) {
 std::size_t touching_pairs(const Rig& rig) {
   const ParticleData& p = rig.system.particles;
   std::size_t n = 0;
-  for (std::size_t i = 0; i < rig.list.rows(); ++i)
-    for (const std::uint32_t j : rig.list.neighbors(i))
+  for (std::size_t i = 0; i < rig.list().rows(); ++i)
+    for (const std::uint32_t j : rig.list().neighbors(i))
       n += norm(p.x[i] - p.x[j]) < p.radius[i] + p.radius[j];
   return n;
 }
@@ -408,8 +401,8 @@ TEST(GranularPair, HalfAndFullListAgree) {
         for (int b = 0; b < 3; ++b)
           EXPECT_NEAR(th.virial(a, b), tf.virial(a, b), 1e-12 * std::abs(th.virial.trace()));
       // Records: the same contacts from either list.
-      const auto ch = hp.contacts(half.system, half.list);
-      const auto cf = fp.contacts(full.system, full.list);
+      const auto ch = hp.contacts(half.system, half.list());
+      const auto cf = fp.contacts(full.system, full.list());
       ASSERT_EQ(ch.size(), cf.size());
       ASSERT_EQ(ch.size(), touching_pairs(half));
       for (std::size_t k = 0; k < ch.size(); ++k) {
@@ -431,7 +424,7 @@ TEST(GranularPair, ContactRecordsOfTwoSpheres) {
   const TwoSpheres two(Vec3{3.0, 3.0, 3.0});
   two.add_to(rig);
   rig.forces(pair);
-  const auto rec = pair.contacts(rig.system, rig.list);
+  const auto rec = pair.contacts(rig.system, rig.list());
   ASSERT_EQ(rec.size(), 1u);
   // Oriented from the lower tag (4, sphere 1) to the higher (11, sphere 0).
   const Expected e =
@@ -561,7 +554,7 @@ TEST(GranularPair, StickingContactKeepsHistoryAcrossReorderAndCheckpoint) {
   // Sticking: the spring holds the whole shear so far, 50 steps of v dt (about: the contact
   // rotates slightly as the top sphere moves).
   EXPECT_NEAR(xi.x, 50 * 0.01 * 1e-4, 1e-3 * 50 * 0.01 * 1e-4);
-  const ContactRecord rec = pair.contacts(sheared.rig.system, sheared.rig.list).at(0);
+  const ContactRecord rec = pair.contacts(sheared.rig.system, sheared.rig.list()).at(0);
   ASSERT_GT(norm(rec.f_t), 0.0);
   EXPECT_LT(norm(rec.f_t), 1.0 * rec.f_n);
 
@@ -614,7 +607,7 @@ TEST(GranularPair, HistoryResetsWhenTheContactOpens) {
   sheared.rig.forces(pair);
   EXPECT_EQ(pair.history().n_active(), 0u);
   EXPECT_EQ(sheared.rig.p().f[1], Vec3{});
-  EXPECT_TRUE(pair.contacts(sheared.rig.system, sheared.rig.list).empty());
+  EXPECT_TRUE(pair.contacts(sheared.rig.system, sheared.rig.list()).empty());
 
   // Put it back: the spring starts again from one step of shear.
   sheared.rig.p().x[1] = top;
@@ -635,7 +628,7 @@ TEST(GranularPair, SlidingContactIsTruncatedToKineticFriction) {
     const ContactPairConstants c = pair.pair_constants()(0, 0);
     for (int k = 0; k < 5; ++k) {
       sheared.step(pair);
-      const ContactRecord rec = pair.contacts(sheared.rig.system, sheared.rig.list).at(0);
+      const ContactRecord rec = pair.contacts(sheared.rig.system, sheared.rig.list()).at(0);
       ASSERT_GT(rec.f_n, 0.0);
       if (k == 0 || mu_s == 0.2) {
         EXPECT_NEAR(norm(rec.f_t), 0.2 * rec.f_n, 1e-12 * rec.f_n) << "step " << k;
@@ -668,7 +661,7 @@ TEST(GranularPair, SlidingContactIsTruncatedToKineticFriction) {
   ShearedContact again(50.0);
   again.rig.system.dt = 1e-5;
   for (int k = 0; k < 5; ++k) again.step(sticky);
-  const ContactRecord rec = sticky.contacts(again.rig.system, again.rig.list).at(0);
+  const ContactRecord rec = sticky.contacts(again.rig.system, again.rig.list()).at(0);
   EXPECT_GT(norm(rec.f_t), 0.5 * rec.f_n);
 }
 
@@ -692,7 +685,7 @@ TEST(GranularPair, FrozenSpeciesHasInfiniteMassAndFrozenPairsDoNotInteract) {
   EXPECT_NEAR(rig.p().f[1].z, -f_n, 1e-12 * f_n);
   EXPECT_EQ(rig.p().f[2], Vec3{});  // frozen-frozen: no contact
   EXPECT_NEAR(rig.p().f[1].x, 0.0, 1e-12);
-  EXPECT_EQ(pair.contacts(rig.system, rig.list).size(), 1u);
+  EXPECT_EQ(pair.contacts(rig.system, rig.list()).size(), 1u);
 }
 
 TEST(GranularPair, ShortestContactTime) {
@@ -793,7 +786,7 @@ TEST(GranularPair, ResumeIsBitIdenticalWithSortingAndRebuilds) {
   GranularPair whole_pair(hertz_mindlin(), mats, {false, false});
   whole->forces(whole_pair);
   auto step_with_sort = [](Rig& rig, GranularPair& pair) {
-    if (rig.list.needs_rebuild(rig.p(), rig.system.box)) {
+    if (rig.list().needs_rebuild(rig.p(), rig.system.box)) {
       rig.p().clear_ghosts();
       std::vector<std::uint32_t> order(rig.p().n_local());
       std::iota(order.rbegin(), order.rend(), 0u);
@@ -803,29 +796,22 @@ TEST(GranularPair, ResumeIsBitIdenticalWithSortingAndRebuilds) {
     verlet_step(rig, pair);
   };
   for (int k = 0; k < 20; ++k) step_with_sort(*whole, whole_pair);
-  const std::uint64_t builds_at_checkpoint = whole->list.builds();
+  const std::uint64_t builds_at_checkpoint = whole->list().builds();
 
   // Checkpoint: particles (locals), list state, contact history.
   ByteWriter w;
-  whole->list.save_state(w);
+  whole->list().save_state(w);
   whole_pair.save_state(w);
   Rig resumed(8 * 0.98, NeighborStorage::half, 0.01, 2);
   resumed.system = whole->system;
   resumed.p().clear_ghosts();
   ByteReader r(w.bytes());
-  resumed.list.load_state(r);
+  resumed.list().load_state(r);
   GranularPair resumed_pair(hertz_mindlin(), mats, {false, false});
   resumed_pair.load_state(r);
-  {
-    ParticleData& p = resumed.p();
-    const std::vector<Vec3> current(p.x.begin(), p.x.end());
-    std::copy(resumed.list.reference_positions().begin(), resumed.list.reference_positions().end(),
-              p.x.begin());
-    resumed.build();
-    resumed.list.set_builds(builds_at_checkpoint);
-    std::copy(current.begin(), current.end(), p.x.begin());
-    resumed.comm.update_ghosts(p, resumed.system.box);
-  }
+  // As Simulation::setup does on a resume: ghosts and list from the saved reference.
+  resumed.evaluator.rebuild_at_reference(resumed.system);
+  EXPECT_EQ(resumed.list().builds(), builds_at_checkpoint);
   for (int k = 0; k < 40; ++k) {
     step_with_sort(*whole, whole_pair);
     step_with_sort(resumed, resumed_pair);
@@ -833,6 +819,6 @@ TEST(GranularPair, ResumeIsBitIdenticalWithSortingAndRebuilds) {
     ASSERT_TRUE(same_bits(whole->p().v, resumed.p().v)) << "step " << k;
     ASSERT_TRUE(same_bits(whole->p().omega, resumed.p().omega)) << "step " << k;
   }
-  EXPECT_GT(whole->list.builds(), builds_at_checkpoint);  // rebuilds happened after the resume
+  EXPECT_GT(whole->list().builds(), builds_at_checkpoint);  // rebuilds happened after the resume
   EXPECT_GT(whole_pair.history().n_active(), 100u);
 }
