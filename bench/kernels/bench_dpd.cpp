@@ -8,7 +8,6 @@
 
 #include <cmath>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/random.hpp"
 #include "mesopart/interactions/dpd_thermostat.hpp"
 #include "mesopart/interactions/kernels/dpd_conservative.hpp"
@@ -17,6 +16,7 @@
 #include "mesopart/particles/spatial_sort.hpp"
 #include "mesopart/particles/system.hpp"
 #include "mesopart/particles/velocities.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 
@@ -31,7 +31,7 @@ constexpr double kRepulsion = 25.0;
 
 // Uniformly random positions (an a = 25 DPD fluid at rho = 3 is nearly structureless at this
 // scale: the same ~12.6 neighbours within r_c), Maxwell-Boltzmann velocities at kT, Morton
-// sorted as Simulation does, ghosts built.
+// sorted as Simulation does (the ghosts are the force evaluator's to build).
 System make_dpd_fluid(std::size_t n) {
   System system;
   system.box = Box::cube(std::cbrt(static_cast<double>(n) / kDensity));
@@ -47,15 +47,17 @@ System make_dpd_fluid(std::size_t n) {
   }
   assign_maxwell_boltzmann(system.particles, kKT, 3, 3);
   spatial_sort(system.particles, system.box, kCutoff + kSkin);
-  SerialComm().build(system.particles, system.box, kCutoff + kSkin);
   return system;
 }
 
-NeighborList make_half_list(const System& system) {
-  NeighborList list(kSkin, NeighborStorage::half);
-  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
-  list.build(system.particles, system.box);
-  return list;
+// Ghosts (width r_c + skin) and a half list built through the force evaluator, as Simulation
+// builds them; the benchmarks below time its compute() (forces zeroed, the pair loops, ghost
+// forces folded back) or the pieces.
+ForceEvaluator make_half_evaluator(System& system) {
+  ForceEvaluator forces(NeighborList(kSkin, NeighborStorage::half));
+  forces.list().set_species_cutoffs(PairTable<double>(1, kCutoff));
+  forces.rebuild(system);
+  return forces;
 }
 
 std::size_t pairs_in_range(const System& system, const NeighborList& list) {
@@ -86,17 +88,18 @@ DpdThermostat make_thermostat() {
 // back as Simulation does.
 void BM_DpdThermostat(benchmark::State& state, bool with_random) {
   System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
-  const NeighborList list = make_half_list(system);
+  ForceEvaluator forces = make_half_evaluator(system);
+  const NeighborList& list = forces.list();
   DpdThermostat dpd = make_thermostat();
-  const SerialComm comm;
   for (auto _ : state) {
-    system.particles.zero_forces();
-    ForceTally tally;
-    if (with_random)
-      dpd.compute(system, list, {}, tally);
-    else
+    if (with_random) {
+      forces.compute(system, {}, dpd);
+    } else {
+      system.particles.zero_forces();
+      ForceTally tally;
       dpd.compute_without_random_for_benchmark(system, list, {}, tally);
-    comm.fold_forces(system.particles);
+      forces.fold_forces(system.particles);
+    }
     benchmark::DoNotOptimize(system.particles.f.data());
     benchmark::ClobberMemory();
   }
@@ -114,14 +117,11 @@ BENCHMARK_CAPTURE(BM_DpdThermostat, without_random, false)
 // The same loop with the virial (a barostat step or a pressure sample).
 void BM_DpdThermostatWithVirial(benchmark::State& state) {
   System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
-  const NeighborList list = make_half_list(system);
+  ForceEvaluator forces = make_half_evaluator(system);
+  const NeighborList& list = forces.list();
   DpdThermostat dpd = make_thermostat();
-  const SerialComm comm;
   for (auto _ : state) {
-    system.particles.zero_forces();
-    ForceTally tally;
-    dpd.compute(system, list, {false, true}, tally);
-    comm.fold_forces(system.particles);
+    ForceTally tally = forces.compute(system, {false, true}, dpd);
     benchmark::DoNotOptimize(tally.virial);
     benchmark::ClobberMemory();
   }
@@ -132,8 +132,9 @@ BENCHMARK(BM_DpdThermostatWithVirial)->Arg(24'000)->Unit(benchmark::kMillisecond
 // theta alone: one Philox4x64-10 block and the uniform conversion per in-range pair (the
 // pairs' tags, in list order), to compare with the difference of the two loops above.
 void BM_DpdPairRandomOnly(benchmark::State& state) {
-  const System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
-  const NeighborList list = make_half_list(system);
+  System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
+  ForceEvaluator forces = make_half_evaluator(system);
+  const NeighborList& list = forces.list();
   const ParticleData& p = system.particles;
   std::vector<std::pair<std::int64_t, std::int64_t>> pairs;
   for (std::size_t i = 0; i < list.rows(); ++i)
@@ -152,15 +153,12 @@ BENCHMARK(BM_DpdPairRandomOnly)->Arg(24'000)->Unit(benchmark::kMillisecond);
 // loop and the thermostat's).
 void BM_DpdConservative(benchmark::State& state) {
   System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
-  const NeighborList list = make_half_list(system);
+  ForceEvaluator forces = make_half_evaluator(system);
+  const NeighborList& list = forces.list();
   PairInteraction<DpdConservative> pair(
       PairTable<DpdConservative::Params>(1, DpdConservative::make(kRepulsion, kCutoff)));
-  const SerialComm comm;
   for (auto _ : state) {
-    system.particles.zero_forces();
-    ForceTally tally;
-    pair.compute(system, list, {}, tally);
-    comm.fold_forces(system.particles);
+    forces.compute(system, {}, pair);
     benchmark::DoNotOptimize(system.particles.f.data());
     benchmark::ClobberMemory();
   }
@@ -172,24 +170,20 @@ BENCHMARK(BM_DpdConservative)->Arg(24'000)->Arg(192'000)->Unit(benchmark::kMilli
 // <DpdConservative>, then DpdThermostat) against one fused pass (DpdThermostatParams::a).
 void BM_DpdAllTerms(benchmark::State& state, bool fused) {
   System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
-  const NeighborList list = make_half_list(system);
+  ForceEvaluator forces = make_half_evaluator(system);
+  const NeighborList& list = forces.list();
   PairInteraction<DpdConservative> conservative(
       PairTable<DpdConservative::Params>(1, DpdConservative::make(kRepulsion, kCutoff)));
   DpdThermostat thermostat = make_thermostat();
   DpdThermostatParams with_a{kGamma, kKT, kCutoff, 1.0};
   with_a.a = kRepulsion;
   DpdThermostat fused_dpd(PairTable<DpdThermostatParams>(1, with_a));
-  const SerialComm comm;
+  Interaction* const two_pass[] = {&conservative, &thermostat};
   for (auto _ : state) {
-    system.particles.zero_forces();
-    ForceTally tally;
-    if (fused) {
-      fused_dpd.compute(system, list, {}, tally);
-    } else {
-      conservative.compute(system, list, {}, tally);
-      thermostat.compute(system, list, {}, tally);
-    }
-    comm.fold_forces(system.particles);
+    if (fused)
+      forces.compute(system, {}, fused_dpd);
+    else
+      forces.compute(system, {}, two_pass);
     benchmark::DoNotOptimize(system.particles.f.data());
     benchmark::ClobberMemory();
   }
@@ -213,13 +207,11 @@ namespace {
 // rebuilt every ~2 steps, so this build, not the pair loop, dominates a DPD run.
 void BM_DpdListBuild(benchmark::State& state) {
   System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
-  NeighborList list(0.5, NeighborStorage::half);
-  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
-  const SerialComm comm;
+  ForceEvaluator forces(NeighborList(0.5, NeighborStorage::half));
+  forces.list().set_species_cutoffs(PairTable<double>(1, kCutoff));
+  const NeighborList& list = forces.list();
   for (auto _ : state) {
-    system.particles.clear_ghosts();
-    comm.build(system.particles, system.box, list.ghost_width(system.particles));
-    list.build(system.particles, system.box);
+    forces.rebuild(system);  // sort_every = 0: Comm::build (it drops the old ghosts), list build
     benchmark::DoNotOptimize(list.flat().data());
     benchmark::ClobberMemory();
   }
@@ -234,11 +226,11 @@ namespace {
 // The list build alone (ghosts built once), for grid cells of range / m (m = range(1)).
 void BM_DpdListOnly(benchmark::State& state) {
   System system = make_dpd_fluid(static_cast<std::size_t>(state.range(0)));
-  NeighborList list(0.5, NeighborStorage::half);
+  ForceEvaluator forces(NeighborList(0.5, NeighborStorage::half));
+  NeighborList& list = forces.list();
   list.set_species_cutoffs(PairTable<double>(1, kCutoff));
   list.set_cell_subdivision(static_cast<int>(state.range(1)));
-  system.particles.clear_ghosts();
-  SerialComm().build(system.particles, system.box, list.ghost_width(system.particles));
+  forces.rebuild(system);
   for (auto _ : state) {
     list.build(system.particles, system.box);
     benchmark::DoNotOptimize(list.flat().data());

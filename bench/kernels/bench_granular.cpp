@@ -10,7 +10,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/random.hpp"
 #include "mesopart/interactions/granular/contact_history.hpp"
 #include "mesopart/interactions/granular/granular_pair.hpp"
@@ -18,6 +17,7 @@
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 
@@ -70,28 +70,28 @@ GranularPair make_pair() {
   return GranularPair(s, {m}, {false});
 }
 
+// The bed with its ghosts and contact list, built through the force evaluator as Simulation
+// builds them.
 struct Bed {
   System system;
-  NeighborList list = make_list();
-  SerialComm comm;
-  explicit Bed(int cells) : system(make_bed(cells)) {
-    comm.build(system.particles, system.box, list.ghost_width(system.particles));
-    list.build(system.particles, system.box);
-  }
+  ForceEvaluator forces{make_list()};
+  explicit Bed(int cells) : system(make_bed(cells)) { forces.rebuild(system); }
+  NeighborList& list() { return forces.list(); }
+  const NeighborList& list() const { return forces.list(); }
 };
 
 void set_counters(benchmark::State& state, const Bed& bed) {
   const ParticleData& p = bed.system.particles;
   const auto n = static_cast<double>(p.n_local());
   std::size_t touching = 0;
-  for (std::size_t i = 0; i < bed.list.rows(); ++i)
-    for (const std::uint32_t j : bed.list.neighbors(i))
+  for (std::size_t i = 0; i < bed.list().rows(); ++i)
+    for (const std::uint32_t j : bed.list().neighbors(i))
       touching +=
           norm2(p.x[i] - p.x[j]) < (p.radius[i] + p.radius[j]) * (p.radius[i] + p.radius[j]);
   state.counters["particles_per_s"] =
       benchmark::Counter(n, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["contacts_per_particle"] = 2.0 * static_cast<double>(touching) / n;
-  state.counters["list_entries_per_particle"] = static_cast<double>(bed.list.n_pairs()) / n;
+  state.counters["list_entries_per_particle"] = static_cast<double>(bed.list().n_pairs()) / n;
   state.counters["N"] = n;
 }
 
@@ -101,10 +101,7 @@ void BM_GranularCompute(benchmark::State& state, bool tally_too) {
   GranularPair pair = make_pair();
   const ForceFlags flags{tally_too, tally_too};
   for (auto _ : state) {
-    bed.system.particles.zero_forces();
-    ForceTally tally;
-    pair.compute(bed.system, bed.list, flags, tally);
-    bed.comm.fold_forces(bed.system.particles);
+    ForceTally tally = bed.forces.compute(bed.system, flags, pair);
     benchmark::DoNotOptimize(bed.system.particles.f.data());
     benchmark::DoNotOptimize(tally);
     benchmark::ClobberMemory();
@@ -123,10 +120,8 @@ BENCHMARK_CAPTURE(BM_GranularCompute, with_energy_virial, true)
 void BM_GranularListBuild(benchmark::State& state) {
   Bed bed(static_cast<int>(state.range(0)));
   for (auto _ : state) {
-    bed.comm.build(bed.system.particles, bed.system.box,
-                   bed.list.ghost_width(bed.system.particles));
-    bed.list.build(bed.system.particles, bed.system.box);
-    benchmark::DoNotOptimize(bed.list.flat().data());
+    bed.forces.rebuild(bed.system);  // sort_every = 0: Comm::build, then the list build
+    benchmark::DoNotOptimize(bed.list().flat().data());
   }
   set_counters(state, bed);
 }
@@ -138,11 +133,11 @@ void BM_GranularHistoryRemap(benchmark::State& state) {
   Bed bed(static_cast<int>(state.range(0)));
   GranularPair pair = make_pair();
   ForceTally tally;
-  pair.compute(bed.system, bed.list, {}, tally);  // fills the history of every contact
+  pair.compute(bed.system, bed.list(), {}, tally);  // fills the history of every contact
   ContactHistory history = pair.history();
   for (auto _ : state) {
-    bed.list.set_builds(bed.list.builds() + 1);  // looks like a rebuild to sync()
-    history.sync(bed.system.particles, bed.list);
+    bed.list().set_builds(bed.list().builds() + 1);  // looks like a rebuild to sync()
+    history.sync(bed.system.particles, bed.list());
     benchmark::DoNotOptimize(history.data());
   }
   state.counters["active_contacts"] = static_cast<double>(history.n_active());

@@ -8,7 +8,6 @@
 #include <cmath>
 #include <numbers>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/random.hpp"
 #include "mesopart/interactions/kernels/inverse_power.hpp"
 #include "mesopart/interactions/pair_interaction.hpp"
@@ -16,6 +15,7 @@
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 
@@ -29,7 +29,8 @@ constexpr double kSkin = 0.3;
 // bench/peers/soft_spheres.lmp (so N = 4 c^3: 864, 10976, 97556, 1000188), at number density
 // 6 phi / pi, each site moved by a Gaussian of 0.1 sigma per axis (about 16 neighbours within
 // r_c + skin; an ideal fluid of this density would have 18.7, the equilibrated r^-50 fluid
-// about as many), sorted along a Morton curve as Simulation does, with periodic ghosts built.
+// about as many), sorted along a Morton curve as Simulation does (the ghosts are the force
+// evaluator's to build).
 System make_fluid(std::size_t n_target) {
   const double density = 6.0 * kPackingFraction / std::numbers::pi;
   const double cells = std::round(std::cbrt(static_cast<double>(n_target) / 4.0));
@@ -44,31 +45,29 @@ System make_fluid(std::size_t n_target) {
     system.particles.add(x, {}, 1.0, 0.5, 0, static_cast<std::int64_t>(k + 1));
   }
   spatial_sort(system.particles, system.box, kCutoff + kSkin);
-  SerialComm().build(system.particles, system.box, kCutoff + kSkin);
   return system;
 }
 
-NeighborList make_list(const System& system, NeighborStorage storage) {
-  NeighborList list(kSkin, storage);
-  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
-  list.build(system.particles, system.box);
-  return list;
+// Periodic ghosts (width r_c + skin) and the list, built through the force evaluator as
+// Simulation builds them.
+ForceEvaluator make_evaluator(System& system, NeighborStorage storage) {
+  ForceEvaluator forces(NeighborList(kSkin, storage));
+  forces.list().set_species_cutoffs(PairTable<double>(1, kCutoff));
+  forces.rebuild(system);
+  return forces;
 }
 
 // Force evaluation only (no energy/virial), as on most MD steps. With the half list the
 // ghost forces are folded back as Simulation does.
 void BM_InversePower50Forces(benchmark::State& state, NeighborStorage storage) {
   System system = make_fluid(static_cast<std::size_t>(state.range(0)));
-  const NeighborList list = make_list(system, storage);
+  ForceEvaluator forces = make_evaluator(system, storage);
+  const NeighborList& list = forces.list();
   PairInteraction<InversePower> pair(
       PairTable<InversePower::Params>(1, InversePower::make(1.0, 1.0, 50.0, kCutoff, true)));
-  const SerialComm comm;
   const ForceFlags flags{};
   for (auto _ : state) {
-    system.particles.zero_forces();
-    ForceTally tally;
-    pair.compute(system, list, flags, tally);
-    if (storage == NeighborStorage::half) comm.fold_forces(system.particles);
+    forces.compute(system, flags, pair);  // forces zeroed, the loop, a half list's ghosts folded
     benchmark::DoNotOptimize(system.particles.f.data());
     benchmark::ClobberMemory();
   }
@@ -92,9 +91,9 @@ BENCHMARK_CAPTURE(BM_InversePower50Forces, half, NeighborStorage::half)
 // Neighbour-list build from binned ghosts (the list's own cell grid included; the ghost
 // exchange is not). seconds_per_particle flat in N = O(N).
 void BM_NeighborListBuild(benchmark::State& state, NeighborStorage storage) {
-  const System system = make_fluid(static_cast<std::size_t>(state.range(0)));
-  NeighborList list(kSkin, storage);
-  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
+  System system = make_fluid(static_cast<std::size_t>(state.range(0)));
+  ForceEvaluator forces = make_evaluator(system, storage);  // the ghosts; the list is timed
+  NeighborList& list = forces.list();
   for (auto _ : state) {
     list.build(system.particles, system.box);
     benchmark::DoNotOptimize(list.flat().data());
@@ -118,14 +117,12 @@ BENCHMARK_CAPTURE(BM_NeighborListBuild, half, NeighborStorage::half)
 // the forces.
 void BM_GhostsAndListRebuild(benchmark::State& state) {
   System system = make_fluid(static_cast<std::size_t>(state.range(0)));
-  NeighborList list(kSkin, NeighborStorage::full);
-  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
-  const SerialComm comm;
+  ForceEvaluator forces(NeighborList(kSkin, NeighborStorage::full));
+  forces.list().set_species_cutoffs(PairTable<double>(1, kCutoff));
+  forces.set_sort_every(1);
+  const NeighborList& list = forces.list();
   for (auto _ : state) {
-    system.particles.clear_ghosts();
-    spatial_sort(system.particles, system.box, kCutoff + kSkin);
-    comm.build(system.particles, system.box, kCutoff + kSkin);
-    list.build(system.particles, system.box);
+    forces.rebuild(system);  // ghosts dropped, spatial sort, Comm::build, list build
     benchmark::DoNotOptimize(list.flat().data());
   }
   state.counters["s_per_particle"] = benchmark::Counter(

@@ -8,11 +8,11 @@
 #include <cmath>
 #include <numbers>
 
-#include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/random.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 
@@ -64,14 +64,13 @@ double pair_sum(ParticleData& p, const NeighborList& list) {
 
 void BM_ListBuildAndPairSum(benchmark::State& state, bool sorted) {
   System system = make_random_system(static_cast<std::size_t>(state.range(0)), sorted);
-  const SerialComm comm;
-  NeighborList list(kSkin, NeighborStorage::half);
-  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
+  ForceEvaluator forces(NeighborList(kSkin, NeighborStorage::half));
+  const NeighborList& list = forces.list();
+  forces.list().set_species_cutoffs(PairTable<double>(1, kCutoff));
   for (auto _ : state) {
-    comm.build(system.particles, system.box, kCutoff + kSkin);
-    list.build(system.particles, system.box);
+    forces.rebuild(system);  // sort_every = 0: ghosts (width r_c + skin) and list, no sort
     benchmark::DoNotOptimize(pair_sum(system.particles, list));
-    comm.fold_forces(system.particles);
+    forces.fold_forces(system.particles);
     benchmark::ClobberMemory();
   }
   const auto n = static_cast<double>(system.particles.n_local());
@@ -89,10 +88,10 @@ BENCHMARK_CAPTURE(BM_ListBuildAndPairSum, sorted, true)
 // The pair sum alone on a prebuilt list: the part repeated every step between rebuilds.
 void BM_PairSumOnly(benchmark::State& state, bool sorted) {
   System system = make_random_system(static_cast<std::size_t>(state.range(0)), sorted);
-  SerialComm().build(system.particles, system.box, kCutoff + kSkin);
-  NeighborList list(kSkin, NeighborStorage::half);
-  list.set_species_cutoffs(PairTable<double>(1, kCutoff));
-  list.build(system.particles, system.box);
+  ForceEvaluator forces(NeighborList(kSkin, NeighborStorage::half));
+  forces.list().set_species_cutoffs(PairTable<double>(1, kCutoff));
+  forces.rebuild(system);
+  const NeighborList& list = forces.list();
   for (auto _ : state) {
     benchmark::DoNotOptimize(pair_sum(system.particles, list));
     benchmark::ClobberMemory();

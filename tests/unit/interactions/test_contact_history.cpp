@@ -16,8 +16,8 @@
 #include "mesopart/core/random.hpp"
 #include "mesopart/interactions/granular/contact_history.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
-#include "mesopart/simulation/force_evaluator.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 using namespace mesopart;
 

@@ -19,8 +19,8 @@
 #include "mesopart/core/random.hpp"
 #include "mesopart/interactions/granular/granular_pair.hpp"
 #include "mesopart/neighbor/neighbor_list.hpp"
-#include "mesopart/simulation/force_evaluator.hpp"
 #include "mesopart/particles/system.hpp"
+#include "mesopart/simulation/force_evaluator.hpp"
 
 #ifdef MESOPART_HAVE_OPENMP
 #include <omp.h>
