@@ -3,7 +3,7 @@
 // full lists give the same forces; the list's cut-offs come from the interactions and a box
 // shorter than twice the cut-off is refused; the spatial sort runs on its schedule only; a
 // jump beyond what the list covered stops with an error; the resume path rebuilds the list of
-// the last build and continues bit for bit.
+// the last build and continues bit for bit; Simulation's forces are its evaluator's.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,11 +11,13 @@
 
 #include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/error.hpp"
+#include "mesopart/integrators/velocity_verlet.hpp"
 #include "mesopart/interactions/kernels/inverse_power.hpp"
 #include "mesopart/interactions/pair_interaction.hpp"
 #include "mesopart/particles/lattice.hpp"
 #include "mesopart/particles/spatial_sort.hpp"
 #include "mesopart/simulation/force_evaluator.hpp"
+#include "mesopart/simulation/simulation.hpp"
 
 using namespace mesopart;
 
@@ -240,4 +242,42 @@ TEST(ForceEvaluator, ResumeRebuildsTheListOfTheLastBuildAndContinuesBitForBit) {
     ASSERT_TRUE(same_bits(whole.particles.f, resumed.particles.f)) << "step " << k;
   }
   EXPECT_GT(e.list().builds(), builds_before);  // rebuilds (and a sort) after the resume
+}
+
+TEST(ForceEvaluator, SimulationEvaluatesThroughIt) {
+  // A Simulation's list and interactions are those of its evaluator, and a run's forces equal,
+  // bit for bit, those of a ForceEvaluator stepped by hand with the same set-up (sort every 20
+  // builds, the Simulation default).
+  System start = fluid();
+  start.dt = 0.01;
+  for (Vec3& v : start.particles.v) v *= 10.0;  // |v| up to 1: a list rebuild every ~15 steps
+  Simulation sim(start);
+  sim.add_interaction(soft_spheres());
+  sim.set_integrator(std::make_unique<VelocityVerlet>());
+  sim.neighbor_list().set_skin(0.3);
+  EXPECT_EQ(&sim.force_evaluator().list(), &sim.neighbor_list());
+  EXPECT_EQ(&sim.force_evaluator().interactions(), &sim.interactions());
+  sim.setup();
+
+  System s = start;
+  ForceEvaluator e = evaluator(NeighborStorage::half, std::make_unique<SerialComm>());
+  e.set_sort_every(20);
+  e.configure(s);
+  e.rebuild(s);
+  ForceFlags flags;
+  flags.advance_history = false;
+  e.compute(s, flags);
+  ASSERT_TRUE(same_bits(sim.system().particles.f, s.particles.f));
+  VelocityVerlet vv;
+  sim.run(30);
+  for (int k = 0; k < 30; ++k) {
+    vv.initial_integrate(s);
+    ++s.step;
+    const ForceTally tally = e.evaluate(s, vv.needs());
+    vv.final_integrate(s, tally);
+  }
+  EXPECT_GT(e.list().builds(), 1u);
+  EXPECT_EQ(sim.neighbor_list().builds(), e.list().builds());
+  EXPECT_TRUE(same_bits(sim.system().particles.x, s.particles.x));
+  EXPECT_TRUE(same_bits(sim.system().particles.f, s.particles.f));
 }
