@@ -25,7 +25,8 @@ class PySimulation;
 
 /// A Python function called every `every` steps with the Simulation. What it raises stops the
 /// run as a library Error would (outputs flushed, failed.ckpt written); the Python exception is
-/// kept and raised again from run().
+/// kept and raised again from run(). A KeyboardInterrupt (Ctrl-C while the callback's Python
+/// code ran) stops it as Ctrl-C between steps does: after this step, with its checkpoint.
 class PythonCallback final : public Observer {
  public:
   PythonCallback(py::function fn, std::uint64_t every, PySimulation* owner)
@@ -95,6 +96,7 @@ class PySimulation {
     sim().set_stop_check([&] {
       // Ctrl-C: Python's handler only sets a flag, which the interpreter reads with the GIL.
       const auto now = std::chrono::steady_clock::now();
+      if (interrupt_) return true;  // Ctrl-C arrived while a callback ran (observe below)
       if (now - last_check < std::chrono::milliseconds(100)) return false;
       last_check = now;
       py::gil_scoped_acquire gil;
@@ -114,13 +116,17 @@ class PySimulation {
       throw;
     }
     sim().set_stop_check({});
-    if (interrupted) {
+    if (interrupted || interrupt_) {
       // As the CLI does on SIGINT: a checkpoint of the step reached, then the exception.
       const std::string path =
           config_.checkpoint.enabled
               ? CheckpointWriter(config_.checkpoint.path, 0).path_for(system().step)
               : (std::filesystem::path(config_.output_directory) / "interrupted.ckpt").string();
       CheckpointWriter::write(sim(), path);
+      if (interrupt_) {
+        const auto e = std::move(interrupt_);
+        e->restore();
+      }
       throw py::error_already_set();
     }
     if (config_.checkpoint.enabled && config_.checkpoint.write_final)
@@ -134,6 +140,9 @@ class PySimulation {
     sim().add_observer(std::make_unique<PythonCallback>(std::move(fn), every, this));
   }
   void set_pending(std::shared_ptr<py::error_already_set> e) { pending_ = std::move(e); }
+  /// A KeyboardInterrupt raised inside a callback (Ctrl-C while Python code ran): the run
+  /// stops after this step as on a signal, not as on a failed callback.
+  void set_interrupt(std::shared_ptr<py::error_already_set> e) { interrupt_ = std::move(e); }
 
   void checkpoint(const std::string& path) { CheckpointWriter::write(sim(), path); }
 
@@ -264,6 +273,7 @@ class PySimulation {
   std::string failure_path_;
   bool prepared_ = false, started_ = false;
   std::shared_ptr<py::error_already_set> pending_;
+  std::shared_ptr<py::error_already_set> interrupt_;
 };
 
 void PythonCallback::observe(const Simulation& sim) {
@@ -271,6 +281,10 @@ void PythonCallback::observe(const Simulation& sim) {
   try {
     fn_(py::cast(owner_, py::return_value_policy::reference));
   } catch (py::error_already_set& e) {
+    if (e.matches(PyExc_KeyboardInterrupt)) {
+      owner_->set_interrupt(std::make_shared<py::error_already_set>(std::move(e)));
+      return;
+    }
     const std::string what = e.what();
     owner_->set_pending(std::make_shared<py::error_already_set>(std::move(e)));
     throw Error(fmt::format("a Python callback raised {}", what),

@@ -9,6 +9,7 @@ import sys
 import time
 
 import numpy as np
+import pytest
 
 import mesopart
 
@@ -62,3 +63,25 @@ def test_ctrl_c_checkpoints_the_step_reached_and_resumes(tmp_path, example):
     straight.run(step + 50)
     assert np.array_equal(by_tag(resumed, "positions"), by_tag(straight, "positions"))
     assert np.array_equal(by_tag(resumed, "velocities"), by_tag(straight, "velocities"))
+
+
+def test_ctrl_c_inside_a_callback_is_an_interrupt_not_a_failure(tmp_path, example):
+    # Ctrl-C while the callback's own Python code runs raises KeyboardInterrupt there: the run
+    # stops after that step with the checkpoint of the step, as a signal between steps does
+    # (not as a failed callback, which leaves the step's state in failed.ckpt only).
+    toml = example("soft_spheres.toml")
+    out = str(tmp_path)
+    sim = mesopart.Simulation.from_toml(toml, output_dir=out)
+
+    def callback(s):
+        if s.step == 300:
+            raise KeyboardInterrupt
+
+    sim.add_callback(callback, 100)
+    with pytest.raises(KeyboardInterrupt):
+        sim.run(10**9)
+    assert sim.step == 300
+    assert "failed.ckpt" not in os.listdir(out)
+    resumed = mesopart.Simulation.from_toml(toml, output_dir=out,
+                                            resume=os.path.join(out, "soft_spheres.ckpt"))
+    assert resumed.step == 300
