@@ -10,6 +10,19 @@ namespace mesopart {
 void SerialComm::build(ParticleData& p, const Box& box, double ghost_width) const {
   p.clear_ghosts();
   for (std::size_t i = 0; i < p.n_local(); ++i) box.wrap(p.x[i], p.image[i]);
+  // The exact ghost count first: a ghost made along axis d is shifted along d only, so along
+  // every later axis it lies where its source does, and a particle near k faces in all has
+  // prod(1 + faces near along each axis) - 1 ghosts.
+  std::size_t ghosts = 0;
+  for (std::size_t i = 0; i < p.n_local(); ++i) {
+    std::size_t images = 1;
+    for (int d = 0; d < 3; ++d)
+      if (box.periodic(d))
+        images *= 1 + static_cast<std::size_t>(p.x[i][d] < box.lo()[d] + ghost_width) +
+                  static_cast<std::size_t>(p.x[i][d] >= box.hi()[d] - ghost_width);
+    ghosts += images - 1;
+  }
+  p.reserve_ghosts(ghosts);
   for (int d = 0; d < 3; ++d) {
     if (!box.periodic(d)) continue;
     const double l = box.length(d);

@@ -42,6 +42,23 @@ void ParticleData::clear_ghosts() {
   ghost_shift.clear();
 }
 
+void ParticleData::reserve_ghosts(std::size_t ghosts) {
+  const std::size_t n = n_total() + ghosts;
+  x.reserve(n);
+  v.reserve(n);
+  f.reserve(n);
+  omega.reserve(n);
+  torque.reserve(n);
+  mass.reserve(n);
+  radius.reserve(n);
+  species.reserve(n);
+  tag.reserve(n);
+  image.reserve(n);
+  body.reserve(n);
+  ghost_source.reserve(ghost_source.size() + ghosts);
+  ghost_shift.reserve(ghost_shift.size() + ghosts);
+}
+
 void ParticleData::add_ghost(std::uint32_t source, const GhostShift& shift, const Box& box) {
   const Vec3 l = box.lengths();
   x.push_back(x[source] + Vec3{shift[0] * l.x, shift[1] * l.y, shift[2] * l.z});

@@ -47,6 +47,10 @@ struct ParticleData {
   void clear_ghosts();
   /// Appends a ghost copy of local particle `source` shifted by `shift` box lengths.
   void add_ghost(std::uint32_t source, const GhostShift& shift, const Box& box);
+  /// Room for `ghosts` ghosts in every array, so adding them does not grow the arrays by
+  /// doubling (after a spatial sort they hold exactly the locals, and doubling them would
+  /// about double the particle arrays' memory).
+  void reserve_ghosts(std::size_t ghosts);
   /// Reorders the local particles: new index k holds old index order[k]. No ghosts allowed.
   void permute_local(const std::vector<std::uint32_t>& order);
   /// Largest tag + 1 (the next free tag).

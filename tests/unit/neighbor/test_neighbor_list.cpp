@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <map>
+#include <vector>
 
 #include "mesopart/comm/serial_comm.hpp"
 #include "mesopart/core/random.hpp"
@@ -177,6 +178,29 @@ TEST(SerialComm, GhostsAreImagesAndFollowTheBox) {
     const auto s = p.ghost_source[g];
     const auto& sh = p.ghost_shift[g];
     EXPECT_DOUBLE_EQ(p.x[p.n_local() + g].x, p.x[s].x + sh[0] * 7.0);
+  }
+}
+
+TEST(SerialComm, GhostsGoIntoArraysReservedForExactlyThem) {
+  // After a spatial sort the arrays hold exactly the locals; the ghosts are counted first and
+  // reserved, so adding them does not double the arrays (1.7x LAMMPS's memory at 10^6 soft
+  // spheres before, docs/performance.md). Also with a box shorter than twice the width (a
+  // particle near both faces of an axis has two images along it).
+  for (const double width : {1.5, 3.5}) {
+    SCOPED_TRACE(width);
+    const Box box = Box::cube(6.0);
+    ParticleData p = random_particles(box, 500, 8, 1);
+    std::vector<std::uint32_t> reversed(p.n_local());
+    for (std::size_t k = 0; k < reversed.size(); ++k)
+      reversed[k] = static_cast<std::uint32_t>(reversed.size() - 1 - k);
+    p.permute_local(reversed);
+    ASSERT_EQ(p.x.capacity(), p.n_local());
+    SerialComm comm;
+    comm.build(p, box, width);
+    ASSERT_GT(p.n_ghost(), 0u);
+    EXPECT_EQ(p.x.capacity(), p.n_total());
+    EXPECT_EQ(p.body.capacity(), p.n_total());
+    EXPECT_EQ(p.ghost_shift.capacity(), p.n_ghost());
   }
 }
 
