@@ -10,12 +10,15 @@
 #include "mesopart/interactions/granular/walls.hpp"
 #include "mesopart/interactions/gravity.hpp"
 #include "mesopart/particles/substrate.hpp"
+#include "mesopart/simulation/config_util.hpp"
 #include "mesopart/simulation/contact_laws.hpp"
 #include "mesopart/simulation/observers/granular_observers.hpp"
 #include "mesopart/simulation/run_bounds.hpp"
 #include "mesopart/simulation/simulation.hpp"
 
 namespace mesopart {
+
+using config_detail::output_path;
 
 namespace {
 
@@ -46,11 +49,6 @@ GranularMaterial read_material(const TomlTable& t) {
            "kinetic friction cannot exceed static friction");
   m.hkk_a = t.optional<double>("hkk_a", 0.0, Range::non_negative());
   return m;
-}
-
-std::string output_file(const fs::path& dir, const std::string& file) {
-  const fs::path p(file);
-  return p.is_absolute() ? file : (dir / p).string();
 }
 
 }  // namespace
@@ -204,7 +202,7 @@ void read_walls_output(const TomlTable& w, const ObserverRow& row, ObserverConte
   const auto every = read_key<std::uint64_t>(w, row.key("every"));
   const std::string file = read_key<std::string>(w, row.key("file"));
   if (every > 0)
-    c.sim.add_observer(std::make_unique<WallWriter>(output_file(c.directory, file), every, c.append,
+    c.sim.add_observer(std::make_unique<WallWriter>(output_path(c.directory, file), every, c.append,
                                                     *parts.walls));
   w.finish();
 }
@@ -218,7 +216,7 @@ void read_substrates_output(const TomlTable& s, const ObserverRow& row, Observer
   const auto every = read_key<std::uint64_t>(s, row.key("every"));
   const std::string file = read_key<std::string>(s, row.key("file"));
   if (every > 0)
-    sim.add_observer(std::make_unique<SubstrateWriter>(output_file(c.directory, file), every,
+    sim.add_observer(std::make_unique<SubstrateWriter>(output_path(c.directory, file), every,
                                                        c.append, frozen, c.granular->gravity));
   s.finish();
 }
@@ -229,7 +227,7 @@ void read_contacts_output(const TomlTable& t, const ObserverRow& row, ObserverCo
   const auto every = read_key<std::uint64_t>(t, row.key("every"));
   const std::string file = read_key<std::string>(t, row.key("file"));
   if (every > 0)
-    c.sim.add_observer(std::make_unique<ContactWriter>(output_file(c.directory, file), every,
+    c.sim.add_observer(std::make_unique<ContactWriter>(output_path(c.directory, file), every,
                                                        c.append, parts.pair, parts.walls));
   t.finish();
 }
@@ -269,7 +267,7 @@ void read_granular_stats(const TomlTable& t, const ObserverRow& row, ObserverCon
   coordination.rattler_threshold = read_key<int>(t, row.key("rattler_threshold"));
   coordination.contact_tolerance = read_key<double>(t, row.key("contact_tolerance"));
   c.sim.add_observer(std::make_unique<GranularStatsWriter>(
-      output_file(dir, file), histogram.empty() ? std::string{} : output_file(dir, histogram),
+      output_path(dir, file), histogram.empty() ? std::string{} : output_path(dir, histogram),
       every, c.append, packing, coordination, c.granular->walls));
   t.finish();
 }
